@@ -1,0 +1,169 @@
+"""Validated CDPR parameters, loaded from YAML (defaults: ``methods/data/cdpr.yaml``).
+
+Nothing numeric about the robot lives in code: every value comes from here, and every
+value can be overridden from a config file or the CLI. Unknown keys and inconsistent
+values are rejected with a message that names the field.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, Mapping
+
+import yaml
+
+CABLE_SIGNS = ("paper", "physical")
+KINEMATICS = ("paper", "exact")
+
+
+class ConfigError(ValueError):
+    """A user-facing configuration error: one sentence naming the field."""
+
+
+def _default_tree() -> dict:
+    text = resources.files("methods").joinpath("data/cdpr.yaml").read_text()
+    return yaml.safe_load(text)
+
+
+def _merge(base: dict, over: Mapping, path: str = "") -> dict:
+    """Deep-merge ``over`` into a copy of ``base``; reject keys ``base`` does not have."""
+    out = copy.deepcopy(base)
+    for key, val in over.items():
+        where = f"{path}{key}"
+        if key not in base:
+            raise ConfigError(f"unknown parameter '{where}'; allowed: {', '.join(sorted(base))}")
+        if isinstance(base[key], dict):
+            if not isinstance(val, Mapping):
+                raise ConfigError(f"parameter '{where}' must be a mapping")
+            out[key] = _merge(base[key], val, where + ".")
+        else:
+            out[key] = val
+    return out
+
+
+@dataclass(frozen=True)
+class CDPRParams:
+    """All parameters of the robot and its optimal control problem (SI units)."""
+
+    theta_deg: tuple[float, float, float]
+    r_b: float
+    r_e: float
+    d_0: float
+    m: float
+    I: float
+    g: float
+    cable_sign: str
+    kinematics: str
+    t_f: float
+    x0: tuple[float, ...]
+    xf: tuple[float, ...]
+    F_allow: float
+    T_max: float
+    Fz_min: float
+    Fz_max: float
+    epsilon: float
+    source: dict = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def theta(self) -> tuple[float, float, float]:
+        """Anchor angles in radians."""
+        return tuple(math.radians(a) for a in self.theta_deg)
+
+    def as_tree(self) -> dict:
+        """The nested mapping this object was built from (for records and provenance)."""
+        return copy.deepcopy(self.source)
+
+    def replace(self, **overrides: Any) -> "CDPRParams":
+        """A copy with top-level fields overridden, validated like a fresh load."""
+        tree = self.as_tree()
+        flat = _locate(tree)
+        for key, val in overrides.items():
+            if key not in flat:
+                raise ConfigError(f"unknown parameter '{key}'; allowed: {', '.join(sorted(flat))}")
+            tree[flat[key]][key] = val
+        return from_tree(tree)
+
+
+def _locate(tree: dict) -> dict[str, str]:
+    """Map each leaf name to its section (leaf names are unique by design)."""
+    return {leaf: section for section, sub in tree.items() for leaf in sub}
+
+
+def _num(tree: dict, section: str, key: str, positive: bool = False) -> float:
+    val = tree[section][key]
+    if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val):
+        raise ConfigError(f"parameter '{section}.{key}' must be a finite number, got {val!r}")
+    if positive and val <= 0:
+        raise ConfigError(f"parameter '{section}.{key}' must be positive, got {val!r}")
+    return float(val)
+
+
+def _vec(tree: dict, section: str, key: str, n: int) -> tuple[float, ...]:
+    val = tree[section][key]
+    if not isinstance(val, (list, tuple)) or len(val) != n:
+        raise ConfigError(f"parameter '{section}.{key}' must be a list of {n} numbers, got {val!r}")
+    try:
+        out = tuple(float(v) for v in val)
+    except (TypeError, ValueError):
+        raise ConfigError(f"parameter '{section}.{key}' must be a list of {n} numbers, got {val!r}") from None
+    return out
+
+
+def _choice(tree: dict, section: str, key: str, allowed: tuple[str, ...]) -> str:
+    val = tree[section][key]
+    if val not in allowed:
+        raise ConfigError(f"parameter '{section}.{key}' must be one of {', '.join(allowed)}; got {val!r}")
+    return val
+
+
+def from_tree(tree: dict) -> CDPRParams:
+    """Validate a full parameter tree and build the parameter object."""
+    p = CDPRParams(
+        theta_deg=_vec(tree, "geometry", "theta_deg", 3),
+        r_b=_num(tree, "geometry", "r_b", positive=True),
+        r_e=_num(tree, "geometry", "r_e", positive=True),
+        d_0=_num(tree, "geometry", "d_0"),
+        m=_num(tree, "inertia", "m", positive=True),
+        I=_num(tree, "inertia", "I", positive=True),
+        g=_num(tree, "inertia", "g"),
+        cable_sign=_choice(tree, "model", "cable_sign", CABLE_SIGNS),
+        kinematics=_choice(tree, "model", "kinematics", KINEMATICS),
+        t_f=_num(tree, "ocp", "t_f", positive=True),
+        x0=_vec(tree, "ocp", "x0", 6),
+        xf=_vec(tree, "ocp", "xf", 6),
+        F_allow=_num(tree, "ocp", "F_allow"),
+        T_max=_num(tree, "ocp", "T_max"),
+        Fz_min=_num(tree, "ocp", "Fz_min"),
+        Fz_max=_num(tree, "ocp", "Fz_max"),
+        epsilon=_num(tree, "ocp", "epsilon"),
+        source=copy.deepcopy(tree),
+    )
+    if p.F_allow > p.T_max:
+        raise ConfigError(f"lower bound 'ocp.F_allow' = {p.F_allow} is above upper bound 'ocp.T_max' = {p.T_max}")
+    if p.Fz_min > p.Fz_max:
+        raise ConfigError(f"lower bound 'ocp.Fz_min' = {p.Fz_min} is above upper bound 'ocp.Fz_max' = {p.Fz_max}")
+    if p.epsilon < 0:
+        raise ConfigError(f"parameter 'ocp.epsilon' must be non-negative, got {p.epsilon}")
+    return p
+
+
+def load_params(path: str | Path | None = None, overrides: Mapping | None = None) -> CDPRParams:
+    """Defaults, then the YAML file at ``path`` (partial trees allowed), then ``overrides``."""
+    tree = _default_tree()
+    if path is not None:
+        try:
+            user = yaml.safe_load(Path(path).read_text()) or {}
+        except OSError as exc:
+            raise ConfigError(f"cannot read parameter file '{path}': {exc.strerror}") from None
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"parameter file '{path}' is not valid YAML: {exc}") from None
+        if not isinstance(user, Mapping):
+            raise ConfigError(f"parameter file '{path}' must hold a mapping at top level")
+        tree = _merge(tree, user)
+    if overrides:
+        tree = _merge(tree, overrides)
+    return from_tree(tree)
