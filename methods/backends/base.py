@@ -1,0 +1,68 @@
+"""What every NLP back end provides: build a transcription's NLP, then solve it (repeatably)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..nlp import NLP
+
+#: Solver options per tolerance setting, in one table (also printed in the README).
+#: ``paper``: the paper's fmincon SQP rules TolX = TolFun = 1e-3, MaxIter = 30000 (Sec. 8),
+#: mapped as faithfully as each solver allows: IPOPT has no step-size test, so its overall
+#: (scaled) NLP error tol = 1e-3 stands in for both, with fmincon's default constraint
+#: tolerance TolCon = 1e-6; SLSQP's ftol is its own TolFun-like test on the cost.
+#: ``tight``: the project's converged setting.
+TOLERANCES: dict[str, dict[str, dict]] = {
+    "tight": {
+        "ipopt": {"tol": 1e-8, "constr_viol_tol": 1e-8, "max_iter": 3000},
+        "slsqp": {"ftol": 1e-12, "maxiter": 3000},
+    },
+    "paper": {
+        "ipopt": {"tol": 1e-3, "constr_viol_tol": 1e-6, "max_iter": 30000},
+        "slsqp": {"ftol": 1e-3, "maxiter": 30000},
+    },
+}
+
+#: IPOPT options common to both IPOPT back ends (the same IPOPT build is not guaranteed:
+#: CasADi bundles its own; pyomo_ipopt uses cyipopt-wheels' build; versions are recorded).
+IPOPT_COMMON = {"print_level": 0, "sb": "yes", "linear_solver": "mumps", "hessian_approximation": "exact"}
+
+
+def solver_options(tolerances: str, family: str) -> dict:
+    """Options for a solver family ('ipopt' or 'slsqp') under a tolerance setting."""
+    try:
+        table = TOLERANCES[tolerances]
+    except KeyError:
+        raise ValueError(f"unknown tolerance setting '{tolerances}'; choose one of: {', '.join(TOLERANCES)}") from None
+    return dict(table[family])
+
+
+@dataclass
+class SolveResult:
+    w: np.ndarray  # flat primal solution, in the NLP's declaration order
+    cost: float  # the NLP's own objective value at w
+    g: np.ndarray  # constraint values at w
+    status: str  # the solver's own status string
+    converged: bool  # the solver says it converged
+    iterations: int
+    solver_time_s: float | None = None  # the solver's own time, where it reports one
+    extra: dict = field(default_factory=dict)
+
+
+class Prepared:
+    """A built NLP, ready to be solved repeatedly from the same initial guess."""
+
+    nlp: NLP
+
+    def solve(self) -> SolveResult:
+        raise NotImplementedError
+
+
+class Backend:
+    name: str = ""
+    family: str = ""  # 'ipopt' or 'slsqp'
+
+    def prepare(self, transcription, tolerances: str = "tight") -> Prepared:
+        raise NotImplementedError

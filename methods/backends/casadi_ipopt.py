@@ -1,0 +1,42 @@
+"""``casadi_ipopt``: the NLP on CasADi SX (expanded), solved by CasADi's bundled IPOPT, exact Hessian."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from .base import IPOPT_COMMON, Backend, Prepared, SolveResult, solver_options
+from .casadi_nlp import CasadiNLP
+
+
+class CasadiPrepared(Prepared):
+    def __init__(self, nlp: CasadiNLP, options: dict):
+        self.nlp = nlp
+        prob = nlp.problem()
+        opts = {"ipopt": {**IPOPT_COMMON, **options}, "print_time": False, "error_on_fail": False}
+        self.solver = ca.nlpsol("solver", "ipopt", prob, opts)
+        self.lbx, self.ubx, self.x0 = nlp.bounds()
+        self.lbg, self.ubg = nlp.constraint_bounds()
+
+    def solve(self) -> SolveResult:
+        sol = self.solver(x0=self.x0, lbx=self.lbx, ubx=self.ubx, lbg=self.lbg, ubg=self.ubg)
+        st = self.solver.stats()
+        return SolveResult(
+            w=np.asarray(sol["x"]).ravel(),
+            cost=float(sol["f"]),
+            g=np.asarray(sol["g"]).ravel(),
+            status=str(st.get("return_status", "unknown")),
+            converged=bool(st.get("success", False)),
+            iterations=int(st.get("iter_count", -1)),
+            solver_time_s=float(st["t_wall_total"]) if "t_wall_total" in st else None,
+        )
+
+
+class CasadiIpopt(Backend):
+    name = "casadi_ipopt"
+    family = "ipopt"
+
+    def prepare(self, transcription, tolerances="tight") -> CasadiPrepared:
+        nlp = CasadiNLP()
+        transcription.build(nlp)
+        return CasadiPrepared(nlp, solver_options(tolerances, "ipopt"))

@@ -1,0 +1,49 @@
+"""The modelling interface on CasADi SX symbols (used by ``casadi_ipopt`` and ``scipy_slsqp``)."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from ..mathops import casadi_ops
+from ..nlp import NLP
+
+
+class CasadiNLP(NLP):
+    def __init__(self):
+        super().__init__()
+        self.ops = casadi_ops()
+        self._x: list = []
+        self._g: list = []
+        self._f = None
+
+    def _new_symbols(self, block):
+        sym = ca.SX.sym(block.name, block.size)
+        self._x.append(sym)
+        return [sym[i] for i in range(block.size)]
+
+    def _add_constraints(self, block, exprs):
+        self._g.append(ca.vertcat(*exprs))
+
+    def _set_objective(self, expr):
+        self._f = ca.SX(expr)
+
+    def lift(self, fn, arg_sizes, n_out):
+        """Compile ``fn`` once into an SX Function; each call then inlines it in C++.
+
+        Same expressions as calling ``fn`` on the symbols, built much faster at large N.
+        """
+        args = [ca.SX.sym(f"a{i}", n) for i, n in enumerate(arg_sizes)]
+        out = fn(*[a[0] if n == 1 else [a[j] for j in range(n)] for a, n in zip(args, arg_sizes)])
+        fun = ca.Function("lifted", args, [ca.vertcat(*out)])
+
+        def call(*vals):
+            res = fun(*[ca.vertcat(*np.atleast_1d(np.asarray(v, dtype=object)).tolist()) if not isinstance(v, (ca.SX, float, int)) else v
+                        for v in vals])
+            return tuple(res[i] for i in range(n_out))
+
+        return call
+
+    def problem(self) -> dict:
+        """The NLP as CasADi expressions {x, f, g}."""
+        return {"x": ca.vertcat(*self._x), "f": self._f, "g": ca.vertcat(*self._g) if self._g else ca.SX(0, 1)}

@@ -1,0 +1,146 @@
+"""The small modelling interface that every transcription writes its NLP against.
+
+A transcription declares variables, constraints and a cost through an ``NLP`` object and
+never sees the back end. Each back end subclasses ``NLP`` with its own scalar symbols
+(CasADi SX, Pyomo Var), so all back ends receive the same variables, in the same order,
+with the same bounds, initial values, constraints and scaling.
+
+Variables and constraint expressions are NumPy object arrays of scalar expressions, so
+transcriptions can use array arithmetic (``D @ X``) regardless of the back end.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class VarBlock:
+    name: str
+    shape: tuple[int, ...]
+    offset: int
+    lb: np.ndarray
+    ub: np.ndarray
+    init: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return int(np.prod(self.shape))
+
+
+@dataclass
+class ConBlock:
+    name: str
+    offset: int
+    size: int
+    lb: np.ndarray
+    ub: np.ndarray
+
+
+def object_array(items, shape=None) -> np.ndarray:
+    """A NumPy object array holding the given scalar expressions (never converted)."""
+    items = list(items)
+    arr = np.empty(len(items), dtype=object)
+    for i, it in enumerate(items):
+        arr[i] = it
+    return arr.reshape(shape) if shape is not None else arr
+
+
+def flatten(exprs) -> list:
+    """Scalar expressions of a (nested) sequence or object array, in C order."""
+    if isinstance(exprs, np.ndarray):
+        return [e for item in exprs.ravel() for e in flatten(item)] if exprs.dtype == object else list(exprs.ravel())
+    if isinstance(exprs, (list, tuple)):
+        return [e for item in exprs for e in flatten(item)]
+    return [exprs]
+
+
+class NLP:
+    """Back-end-neutral bookkeeping; subclasses supply scalar symbols and expressions."""
+
+    #: math namespace for the back end's expressions (``methods.mathops``)
+    ops = None
+
+    def __init__(self):
+        self.var_blocks: list[VarBlock] = []
+        self.con_blocks: list[ConBlock] = []
+        self.n_var = 0
+        self.n_con = 0
+        self.objective = None
+
+    # --- to be provided by a back end -------------------------------------------------
+    def _new_symbols(self, block: VarBlock) -> list:
+        raise NotImplementedError
+
+    def _add_constraints(self, block: ConBlock, exprs: list) -> None:
+        raise NotImplementedError
+
+    def _set_objective(self, expr) -> None:
+        raise NotImplementedError
+
+    # --- the modelling interface -------------------------------------------------------
+    def var(self, name: str, shape, lb=-np.inf, ub=np.inf, init=0.0) -> np.ndarray:
+        """Declare a block of variables; returns an object array of the given shape."""
+        shape = (shape,) if np.isscalar(shape) else tuple(shape)
+        if any(b.name == name for b in self.var_blocks):
+            raise ValueError(f"variable block '{name}' declared twice")
+        bc = lambda v: np.broadcast_to(np.asarray(v, dtype=float), shape).ravel().copy()  # noqa: E731
+        block = VarBlock(name, shape, self.n_var, bc(lb), bc(ub), bc(init))
+        bad = block.lb > block.ub
+        if bad.any():
+            raise ValueError(f"variable block '{name}': a lower bound is above its upper bound")
+        block.init = np.clip(block.init, block.lb, block.ub)
+        self.var_blocks.append(block)
+        self.n_var += block.size
+        return object_array(self._new_symbols(block), shape)
+
+    def constrain(self, name: str, exprs, lb=0.0, ub=0.0) -> None:
+        """Add constraints lb <= expr <= ub element-wise (lb == ub: equality)."""
+        flat = flatten(exprs)
+        n = len(flat)
+        if n == 0:
+            return
+        bc = lambda v: np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy()  # noqa: E731
+        block = ConBlock(name, self.n_con, n, bc(lb), bc(ub))
+        self.con_blocks.append(block)
+        self.n_con += n
+        self._add_constraints(block, flat)
+
+    def minimize(self, expr) -> None:
+        if isinstance(expr, np.ndarray):
+            expr = expr.item()
+        self.objective = expr
+        self._set_objective(expr)
+
+    def lift(self, fn, arg_sizes: tuple[int, ...], n_out: int):
+        """A callable equivalent to ``fn`` on sequences of scalar expressions.
+
+        The default calls ``fn`` directly. A back end may compile ``fn`` once (CasADi does),
+        which changes build time but never the expressions.
+        """
+        return lambda *args: tuple(fn(*args))
+
+    # --- solutions -------------------------------------------------------------------
+    def bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Flat (lbx, ubx, x0) in declaration order."""
+        cat = lambda attr: np.concatenate([getattr(b, attr) for b in self.var_blocks])  # noqa: E731
+        return cat("lb"), cat("ub"), cat("init")
+
+    def constraint_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        if not self.con_blocks:
+            return np.zeros(0), np.zeros(0)
+        return (np.concatenate([b.lb for b in self.con_blocks]), np.concatenate([b.ub for b in self.con_blocks]))
+
+    def unpack(self, w: np.ndarray) -> dict[str, np.ndarray]:
+        """Split a flat solution vector into named arrays of the declared shapes."""
+        w = np.asarray(w, dtype=float).ravel()
+        return {b.name: w[b.offset:b.offset + b.size].reshape(b.shape) for b in self.var_blocks}
+
+    def violation(self, w: np.ndarray, g: np.ndarray) -> float:
+        """Max violation of bounds and constraints at w, with constraint values g."""
+        lbx, ubx, _ = self.bounds()
+        lbg, ubg = self.constraint_bounds()
+        viol = [np.maximum(lbx - w, 0.0), np.maximum(w - ubx, 0.0), np.maximum(lbg - g, 0.0), np.maximum(g - ubg, 0.0)]
+        return float(max((v.max() if v.size else 0.0) for v in viol))

@@ -1,0 +1,110 @@
+"""Hermite-Simpson direct collocation, separated and compressed (paper Sec. 2, Eqs. 2 and 19).
+
+N nodes, N - 1 intervals of length h. With f_k = f(x_k, u_k) and the Hermite midpoint
+
+    xbar_k = (x_k + x_{k+1}) / 2 + h/8 (f_k - f_{k+1}),   fbar_k = f(xbar_k, ubar_k),
+    defect_k = (x_{k+1} - x_k) / h - (f_k + 4 fbar_k + f_{k+1}) / 6 = 0     (Eq. 2, divided by h)
+
+the two variants differ only in the midpoint control ubar_k:
+
+- ``hermite_simpson`` (separated): ubar_k is an NLP variable. The cost (Simpson's rule,
+  h/6 (L_k + 4 Lbar_k + L_{k+1})) and the control bounds and path constraints include the
+  midpoints. They must: with node-only quadrature the free midpoints carry all the control
+  effort and J1 collapses to 10 nodes x 10 N (problem.md, finding 1).
+- ``hermite_simpson_compressed``: ubar_k = (u_k + u_{k+1}) / 2, no midpoint variables.
+  (Kelly 2017 uses "separated/compressed" for whether xbar is a variable; here xbar is
+  always the Hermite expression above and the names follow the project spec.)
+
+Interpolant: controls piecewise quadratic through u_k, ubar_k, u_{k+1} (linear in the
+compressed form); states piecewise cubic Hermite through (x_k, f_k), (x_{k+1}, f_{k+1}),
+which passes through xbar_k at the midpoint.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline, PPoly
+
+from ..mathops import NUMPY
+from ..nlp import object_array
+from ..trajectory import Trajectory, ppoly_eval
+from .base import Transcription
+
+
+def quadratic_control_rates(u0, um, u1, h):
+    """u' at s = 0, h/2, h of the quadratic through (0, u0), (h/2, um), (h, u1)."""
+    return ((-3 * u0 + 4 * um - u1) / h, (u1 - u0) / h, (u0 - 4 * um + 3 * u1) / h)
+
+
+class HermiteSimpson(Transcription):
+    name = "hermite_simpson"
+    label = "Hermite-Simpson"
+    min_nodes = 2
+    separated = True
+
+    def build(self, nlp):
+        ocp, N = self.ocp, self.N
+        tau = np.linspace(0.0, 1.0, N)
+        dtau = tau[1] - tau[0]
+        tau_mid = 0.5 * (tau[:-1] + tau[1:])
+        span = self._time_span(nlp)
+        h = span * dtau
+        f, L, g = self._lift(nlp)
+        X = self._state_vars(nlp, "x", tau)
+        U = self._control_vars(nlp, "u", tau)
+        if self.separated:
+            Um = self._control_vars(nlp, "u_mid", tau_mid)
+        else:
+            Um = object_array([(U[k] + U[k + 1]) / 2 for k in range(N - 1)]).reshape(N - 1)  # rows
+        t = ocp.t0 + tau * span
+        tm = ocp.t0 + tau_mid * span
+        F = [object_array(f(t[k], X[k], U[k])) for k in range(N)]
+        defects, Xm = [], []
+        for k in range(N - 1):
+            xm = (X[k] + X[k + 1]) / 2 + h / 8 * (F[k] - F[k + 1])
+            fm = object_array(f(tm[k], xm, Um[k]))
+            defects.append(self._defect(X[k + 1] - X[k], dtau, span, (F[k] + 4 * fm + F[k + 1]) / 6))
+            Xm.append(xm)
+        nlp.constrain("defects", np.concatenate(defects))
+        self._boundary_conditions(nlp, X[0], X[-1])
+        self._path_constraints(nlp, g, "path", t, X, U)
+        self._path_constraints(nlp, g, "path_mid", tm, Xm, Um)
+        J = None
+        if L is not None:
+            J = 0.0
+            for k in range(N - 1):
+                r0, rm, r1 = quadratic_control_rates(U[k], Um[k], U[k + 1], h)
+                J = J + h / 6 * (L(t[k], X[k], U[k], r0) + 4 * L(tm[k], Xm[k], Um[k], rm)
+                                 + L(t[k + 1], X[k + 1], U[k + 1], r1))
+        self._objective(nlp, J, span, X[-1])
+
+    def trajectory(self, values):
+        ocp, N = self.ocp, self.N
+        tf = self._tf_value(values)
+        t = np.linspace(ocp.t0, tf, N)
+        h = t[1] - t[0]
+        X, U = values["x"], values["u"]
+        Um = values["u_mid"] if self.separated else (U[:-1] + U[1:]) / 2
+        F = np.array(ocp.dynamics(t, X.T, U.T, NUMPY), dtype=float).T
+        xs = CubicHermiteSpline(t, X, F, axis=0)
+        # u(s) = u_k + b s + a s^2 on each interval, through u_k, ubar_k, u_{k+1}
+        b = (4 * Um - 3 * U[:-1] - U[1:]) / h
+        a = 2 * (U[:-1] + U[1:] - 2 * Um) / h**2
+        us = PPoly(np.stack([a, b, U[:-1]]), t)
+        tm = 0.5 * (t[:-1] + t[1:])
+        order = np.argsort(np.concatenate([t, tm]), kind="stable")
+        t_pts = np.concatenate([t, tm])[order]
+        x_pts = np.concatenate([X, xs(tm)])[order].T
+        u_pts = np.concatenate([U, Um])[order].T
+        dxs, dus = xs.derivative(), us.derivative()
+        return Trajectory(
+            method=self.name, t0=ocp.t0, tf=tf, mesh=t, t_points=t_pts, x_points=x_pts, u_points=u_pts,
+            x=lambda s: ppoly_eval(xs, s), xdot=lambda s: ppoly_eval(dxs, s),
+            u=lambda s: ppoly_eval(us, s), udot=lambda s: ppoly_eval(dus, s),
+        )
+
+
+class HermiteSimpsonCompressed(HermiteSimpson):
+    name = "hermite_simpson_compressed"
+    label = "Hermite-Simpson (compressed)"
+    separated = False

@@ -1,0 +1,73 @@
+"""Trapezoidal direct collocation (Betts 2010; Kelly 2017, Sec. 3).
+
+N nodes, N - 1 intervals; states and controls are NLP variables at the nodes.
+
+    defect_k = (x_{k+1} - x_k) / h - (f_k + f_{k+1}) / 2 = 0,   k = 1 .. N-1
+    cost     = sum_k h/2 (L_k + L_{k+1})
+
+Interpolant (what the NLP represents): controls piecewise linear; states piecewise
+quadratic, the integral of the linear interpolant of f. The control rate u' is the
+constant slope on each interval, so for J2 the trapezoid sum is exact.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.interpolate import PPoly
+
+from ..mathops import NUMPY
+from ..nlp import object_array
+from ..trajectory import Trajectory, ppoly_eval
+from .base import Transcription
+
+
+class Trapezoid(Transcription):
+    name = "trapezoid"
+    label = "Trapezoid"
+    min_nodes = 2
+
+    def build(self, nlp):
+        ocp, N = self.ocp, self.N
+        tau = np.linspace(0.0, 1.0, N)
+        dtau = tau[1] - tau[0]
+        span = self._time_span(nlp)
+        f, L, g = self._lift(nlp)
+        X = self._state_vars(nlp, "x", tau)
+        U = self._control_vars(nlp, "u", tau)
+        t = ocp.t0 + tau * span
+        F = [f(t[k], X[k], U[k]) for k in range(N)]
+        defects = [self._defect(X[k + 1] - X[k], dtau, span, (object_array(F[k]) + object_array(F[k + 1])) / 2)
+                   for k in range(N - 1)]
+        nlp.constrain("defects", np.concatenate(defects))
+        self._boundary_conditions(nlp, X[0], X[-1])
+        self._path_constraints(nlp, g, "path", t, X, U)
+        J = None
+        if L is not None:
+            h = span * dtau
+            J = 0.0
+            for k in range(N - 1):
+                ud = (U[k + 1] - U[k]) / h
+                J = J + h / 2 * (L(t[k], X[k], U[k], ud) + L(t[k + 1], X[k + 1], U[k + 1], ud))
+        self._objective(nlp, J, span, X[-1])
+
+    def trajectory(self, values):
+        ocp = self.ocp
+        tf = self._tf_value(values)
+        t = np.linspace(ocp.t0, tf, self.N)
+        X, U = values["x"], values["u"]
+        F = np.array(ocp.dynamics(t, X.T, U.T, NUMPY), dtype=float).T  # (N, n_x)
+        h = np.diff(t)[:, None]
+        # local polynomial coefficients, highest power first (scipy PPoly convention)
+        xs = PPoly(np.stack([(F[1:] - F[:-1]) / (2 * h), F[:-1], X[:-1]]), t)
+        us = PPoly(np.stack([(U[1:] - U[:-1]) / h, U[:-1]]), t)
+        return _piecewise_trajectory(self.name, ocp.t0, tf, t, t, X.T, U.T, xs, us)
+
+
+def _piecewise_trajectory(method, t0, tf, mesh, t_points, x_points, u_points, xs, us) -> Trajectory:
+    dxs, dus = xs.derivative(), us.derivative()
+    return Trajectory(
+        method=method, t0=t0, tf=tf, mesh=np.asarray(mesh, float), t_points=np.asarray(t_points, float),
+        x_points=x_points, u_points=u_points,
+        x=lambda s: ppoly_eval(xs, s), xdot=lambda s: ppoly_eval(dxs, s),
+        u=lambda s: ppoly_eval(us, s), udot=lambda s: ppoly_eval(dus, s),
+    )
