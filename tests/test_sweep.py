@@ -1,0 +1,62 @@
+"""A bad sweep configuration is rejected before any job runs, naming the field and the choices."""
+
+import copy
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+import yaml
+
+from methods.config import ConfigError
+from methods.sweep import cells, check_config
+
+ROOT = Path(__file__).resolve().parent.parent
+CI = yaml.safe_load((ROOT / "workflow" / "config" / "ci.yaml").read_text())
+FULL = yaml.safe_load((ROOT / "workflow" / "config" / "config.yaml").read_text())
+
+
+def _bad(mutate):
+    cfg = copy.deepcopy(CI)
+    mutate(cfg)
+    return cfg
+
+
+def test_shipped_configs_are_valid_and_deduplicated():
+    for cfg in (CI, FULL):
+        cs = cells(cfg)
+        keys = [tuple(sorted(c.items())) for c in cs]
+        assert len(keys) == len(set(keys)) > 0
+
+
+@pytest.mark.parametrize(
+    "mutate, words",
+    [
+        (lambda c: c["sweeps"]["ci"]["methods"].append("rk4"), ["sweeps.ci.methods", "rk4", "hermite_simpson"]),
+        (lambda c: c["sweeps"]["ci"]["solvers"].append("snopt"), ["sweeps.ci.solvers", "snopt", "pyomo_ipopt"]),
+        (lambda c: c["sweeps"]["ci"]["nodes"].append(1), ["sweeps.ci.nodes", "N >= 2"]),
+        (lambda c: c.update(params={"ocp": {"F_allow": 600.0}}), ["F_allow", "T_max", "above"]),
+        (lambda c: c.update(colour="red"), ["colour", "allowed"]),
+        (lambda c: c["sweeps"]["ci"].update(meshes=[1]), ["sweeps.ci.meshes", "allowed"]),
+    ],
+)
+def test_bad_config_names_field_and_choices(mutate, words):
+    with pytest.raises(ConfigError) as err:
+        check_config(_bad(mutate))
+    for w in words:
+        assert w in str(err.value)
+
+
+@pytest.mark.skipif(shutil.which("snakemake") is None and not (ROOT / ".venv" / "bin" / "snakemake").exists(),
+                    reason="snakemake not installed")
+def test_snakemake_rejects_bad_config_before_any_job(tmp_path):
+    bad = _bad(lambda c: c["sweeps"]["ci"]["methods"].append("rk4"))
+    bad["results"] = str(tmp_path / "results")
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(yaml.safe_dump(bad))
+    exe = ROOT / ".venv" / "bin" / "snakemake"
+    proc = subprocess.run([str(exe) if exe.exists() else "snakemake", "-n", "--cores", "1", "--configfile", str(cfg)],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode != 0
+    assert "sweeps.ci.methods" in proc.stderr + proc.stdout and "rk4" in proc.stderr + proc.stdout
+    assert not (tmp_path / "results").exists()

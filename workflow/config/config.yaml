@@ -1,0 +1,30 @@
+# The full reproduction. Every cell of every sweep below is one solve and one run record.
+# Cells are the union of the sweeps' Cartesian products (duplicates run once).
+# Validated against workflow/schemas/config.schema.yaml before any job starts.
+problem: cdpr
+results: results          # where run records and tables go (relative to the repo root)
+repeats: 5                # R: timed solves after one warm-up, median reported (metrics.md)
+timeout_s: 900            # per-cell wall-clock limit; beyond it the record says "timeout"
+# Per-solver node caps: a cell above its cap is recorded as not_attempted, not dropped.
+# SLSQP is dense (O(n^3) per iteration in the number of variables), so it is capped low.
+node_caps:
+  casadi_ipopt: 320
+  pyomo_ipopt: 320
+  scipy_slsqp: 40
+sweeps:
+  main:                   # method x N x solver x objective, the paper's sign and tight tolerances
+    methods: [trapezoid, hermite_simpson, hermite_simpson_compressed, lgr, bspline]
+    solvers: [casadi_ipopt, pyomo_ipopt, scipy_slsqp]
+    objectives: [tension, tension_rate, tension_rate_reg]
+    nodes: [10, 20, 40, 80, 160, 320]
+    cable_sign: [paper]
+    tolerances: [tight]
+  variants:               # both cable signs and both tolerance settings at the paper's N = 10
+    methods: [trapezoid, hermite_simpson, hermite_simpson_compressed, lgr, bspline]
+    solvers: [casadi_ipopt, pyomo_ipopt, scipy_slsqp]
+    objectives: [tension, tension_rate, tension_rate_reg]
+    nodes: [10]
+    cable_sign: [paper, physical]
+    tolerances: [tight, paper]
+resources:
+  solve: {runtime: 20, mem_mb: 2000}    # minutes, MB per solve job (for cluster executors)

@@ -1,0 +1,23 @@
+# Tolerances of `python -m methods diff NEW REFERENCE` (the one file they live in).
+# Keys identify a cell; these must match exactly in both tables, as must the `exact` columns.
+keys: [problem, objective, method, solver, cable_sign, tolerances, N]
+exact: [status, success, n_var, n_con]
+# |new - ref| <= rtol |ref| + atol. IPOPT at tol 1e-8 reproduces costs to ~1e-8 relative
+# on the same machine; 1e-5 leaves room for other BLAS/MUMPS builds (performance-notes.md:
+# barrier offsets reach ~1e-5 at N in the thousands). Applied to rows that succeeded.
+relative:
+  cost: {rtol: 1.0e-5, atol: 1.0e-8}
+  cost_dense: {rtol: 1.0e-5, atol: 1.0e-8}
+  J1_dense: {rtol: 1.0e-5, atol: 1.0e-8}
+  J2_dense: {rtol: 1.0e-5, atol: 1.0e-8}
+  min_tension_nodes: {rtol: 1.0e-5, atol: 1.0e-6}
+  min_tension_dense: {rtol: 1.0e-4, atol: 1.0e-6}
+# Errors: within an order of magnitude, |log10 new - log10 ref| <= 1; values below the
+# floor are numerical zero and compare equal.
+order_of_magnitude:
+  defect_max: {floor: 1.0e-10}
+  defect_int: {floor: 1.0e-10}
+  resim_err: {floor: 1.0e-9}
+  resim_final_err: {floor: 1.0e-9}
+# Reported side by side, never failed on.
+report: [t_build_s, t_solve_s, iterations]

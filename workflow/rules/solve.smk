@@ -1,0 +1,29 @@
+# One job per sweep cell. A failed solve writes its failure record and exits 0 (the CLI
+# does that), so the sweep completes; a crash of the rule machinery still fails loudly.
+
+
+rule solve:
+    input:
+        common=COMMON_SOURCES,
+        method=method_source,
+        solver=solver_sources,
+    output:
+        record=f"{RES}/" + CELL_PATH,
+        arrays=f"{RES}/" + CELL_PATH.replace(".json", ".npz"),
+    log:
+        f"{RES}/logs/" + CELL_PATH.replace(".json", ".log"),
+    threads: 1
+    resources:
+        runtime=config["resources"]["solve"]["runtime"],
+        mem_mb=config["resources"]["solve"]["mem_mb"],
+    params:
+        cap=lambda wc: config["node_caps"].get(wc.solver, 10**9),
+        repeats=config["repeats"],
+        timeout=config["timeout_s"],
+    shell:
+        "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 {PY} -m methods solve"
+        " --problem {wildcards.problem} --objective {wildcards.objective}"
+        " --method {wildcards.method} --solver {wildcards.solver} --nodes {wildcards.N}"
+        " --cable-sign {wildcards.cable_sign} --tolerances {wildcards.tolerances}"
+        " --max-nodes {params.cap} --repeats {params.repeats} --timeout {params.timeout}"
+        " --out {output.record} > {log} 2>&1"

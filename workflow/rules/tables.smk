@@ -1,0 +1,17 @@
+# Gather every run record into the tidy table (one row per record, metrics.md columns).
+
+
+localrules:
+    collect,
+
+
+rule collect:
+    input:
+        records=RUNS,
+    output:
+        csv=f"{RES}/tables/runs.csv",
+        parquet=f"{RES}/tables/runs.parquet",
+    log:
+        f"{RES}/logs/collect.log",
+    script:
+        "../scripts/collect.py"

@@ -1,0 +1,45 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >-
+  Configuration of the sweep (workflow/config/*.yaml). Names of methods, solvers and
+  objectives are checked against the registries in methods/ by methods.sweep.check_config,
+  which runs first and names the allowed values; this schema fixes the structure.
+type: object
+additionalProperties: false
+required: [problem, results, repeats, timeout_s, node_caps, sweeps, resources]
+properties:
+  problem: {type: string}
+  results: {type: string, description: "output directory for run records and tables"}
+  repeats: {type: integer, minimum: 1, description: "timed solves after one warm-up"}
+  timeout_s: {type: number, exclusiveMinimum: 0, description: "per-cell wall-clock limit (s)"}
+  params:
+    type: object
+    description: "overrides of methods/data/cdpr.yaml (validated by methods.config)"
+  node_caps:
+    type: object
+    additionalProperties: {type: integer, minimum: 2}
+  sweeps:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [methods, solvers, objectives, nodes, cable_sign, tolerances]
+      properties:
+        methods: {type: array, minItems: 1, items: {type: string}}
+        solvers: {type: array, minItems: 1, items: {type: string}}
+        objectives: {type: array, minItems: 1, items: {type: string}}
+        nodes: {type: array, minItems: 1, items: {type: integer, minimum: 2}}
+        cable_sign: {type: array, minItems: 1, items: {enum: [paper, physical]}}
+        tolerances: {type: array, minItems: 1, items: {type: string}}
+  resources:
+    type: object
+    additionalProperties: false
+    required: [solve]
+    properties:
+      solve:
+        type: object
+        additionalProperties: false
+        required: [runtime, mem_mb]
+        properties:
+          runtime: {type: integer, minimum: 1, description: "minutes"}
+          mem_mb: {type: integer, minimum: 100}
