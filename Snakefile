@@ -3,15 +3,21 @@
 #   CI-sized run:       snakemake --cores 2 --configfile workflow/config/ci.yaml
 # Rules live in workflow/rules/*.smk; thin scripts in workflow/scripts/.
 
-configfile: "workflow/config/config.yaml"
+# The full run's config, unless one is given with --configfile: Snakemake would merge
+# the two recursively, and the CI run would then include the full sweeps.
+if not config:
+
+    configfile: "workflow/config/config.yaml"
 
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/tables.smk"
+include: "workflow/rules/figures.smk"
 
 
 rule all:
     input:
         TABLES,
+        FIGURES,
     default_target: True

@@ -10,9 +10,10 @@ export VIRTUAL_ENV=$PWD/.venv PATH=$PWD/.venv/bin:$PATH
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 export MPLBACKEND=Agg   # headless plotting
 
-python -m pytest -q tests
+# 1. The CI-sized sweep through Snakemake (every cell a real solve), then its tidy table
+#    diffed against the committed reference: keys/status exact, costs to 1e-5, errors x10.
+snakemake --cores 2 --configfile workflow/config/ci.yaml --quiet rules
+python -m methods diff results/ci/tables/runs.csv results/reference/runs_ci.csv
 
-# ---- CI workflow run + results diff: TO BE ADDED by the lead ------------------------------
-# e.g. snakemake --cores 2 --configfile workflow/config/ci.yaml
-#      python -m methods diff results/tables/runs.csv results/reference/runs_ci.csv
-# --------------------------------------------------------------------------------------------
+# 2. The test suite.
+python -m pytest -q tests

@@ -1,6 +1,6 @@
 # The CI run: a small slice of the full sweep, diffed against results/reference/runs_ci.csv.
 problem: cdpr
-results: results
+results: results/ci          # kept apart from the full run
 repeats: 1
 timeout_s: 300
 node_caps:

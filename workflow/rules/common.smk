@@ -34,6 +34,7 @@ wildcard_constraints:
 
 RUNS = [f"{RES}/" + CELL_PATH.format(**c) for c in CELLS]
 TABLES = [f"{RES}/tables/runs.csv", f"{RES}/tables/runs.parquet"]
+FIGURES = ["paper_figures/fig5.pdf", "paper_figures/fig5.png"]
 
 # Code every solve depends on (model, problem, interface, metrics, records)
 COMMON_SOURCES = sorted(
@@ -54,8 +55,8 @@ def method_source(wildcards):
 
 def solver_sources(wildcards):
     """The back end's module(s) (the SciPy back end builds on the CasADi model)."""
-    module = SOLVERS[wildcards.solver].split(":")[0]
-    files = [str(PKG.parent / (module.replace(".", "/") + ".py"))]
+    modname = SOLVERS[wildcards.solver].split(":")[0]
+    files = [str(PKG.parent / (modname.replace(".", "/") + ".py"))]
     if wildcards.solver in ("casadi_ipopt", "scipy_slsqp"):
         files.append(str(PKG / "backends" / "casadi_nlp.py"))
     if wildcards.solver == "pyomo_ipopt":
