@@ -1,4 +1,5 @@
 # Config validation, the list of sweep cells, and helpers shared by the rules.
+import importlib.util
 import inspect
 import sys
 from pathlib import Path
@@ -32,7 +33,9 @@ wildcard_constraints:
     tolerances="tight|paper",
     N=r"\d+",
 
-RUNS = [f"{RES}/" + CELL_PATH.format(**c) for c in CELLS]
+RUNS = [f"{RES}/{CELL_PATH}".format(**c) for c in CELLS]
+RUN_LOG = CELL_PATH.replace(".json", ".log")
+RUN_NPZ = CELL_PATH.replace(".json", ".npz")
 TABLES = [f"{RES}/tables/runs.csv", f"{RES}/tables/runs.parquet"]
 FIGURES = ["paper_figures/fig5.pdf", "paper_figures/fig5.png"]
 
@@ -55,8 +58,7 @@ def method_source(wildcards):
 
 def solver_sources(wildcards):
     """The back end's module(s) (the SciPy back end builds on the CasADi model)."""
-    modname = SOLVERS[wildcards.solver].split(":")[0]
-    files = [str(PKG.parent / (modname.replace(".", "/") + ".py"))]
+    files = [importlib.util.find_spec(SOLVERS[wildcards.solver].split(":")[0]).origin]
     if wildcards.solver in ("casadi_ipopt", "scipy_slsqp"):
         files.append(str(PKG / "backends" / "casadi_nlp.py"))
     if wildcards.solver == "pyomo_ipopt":

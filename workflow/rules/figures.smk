@@ -13,6 +13,8 @@ rule fig5:
     output:
         pdf=report("paper_figures/fig5.pdf", category="Figures", caption="../report/fig5.rst"),
         png="paper_figures/fig5.png",
+    conda:
+        "../envs/benchmark.yaml"
     log:
         "paper_figures/logs/fig5.log",
     script:

@@ -8,10 +8,12 @@ rule solve:
         method=method_source,
         solver=solver_sources,
     output:
-        record=f"{RES}/" + CELL_PATH,
-        arrays=f"{RES}/" + CELL_PATH.replace(".json", ".npz"),
+        record=f"{RES}/{CELL_PATH}",
+        arrays=f"{RES}/{RUN_NPZ}",
+    conda:
+        "../envs/benchmark.yaml"
     log:
-        f"{RES}/logs/" + CELL_PATH.replace(".json", ".log"),
+        f"{RES}/logs/{RUN_LOG}",
     threads: 1
     resources:
         runtime=config["resources"]["solve"]["runtime"],
@@ -20,8 +22,9 @@ rule solve:
         cap=lambda wc: config["node_caps"].get(wc.solver, 10**9),
         repeats=config["repeats"],
         timeout=config["timeout_s"],
+        py=PY,
     shell:
-        "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 {PY} -m methods solve"
+        "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 {params.py} -m methods solve"
         " --problem {wildcards.problem} --objective {wildcards.objective}"
         " --method {wildcards.method} --solver {wildcards.solver} --nodes {wildcards.N}"
         " --cable-sign {wildcards.cable_sign} --tolerances {wildcards.tolerances}"

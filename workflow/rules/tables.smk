@@ -11,6 +11,8 @@ rule collect:
     output:
         csv=f"{RES}/tables/runs.csv",
         parquet=f"{RES}/tables/runs.parquet",
+    conda:
+        "../envs/benchmark.yaml"
     log:
         f"{RES}/logs/collect.log",
     script:
