@@ -11,7 +11,7 @@ import pandas as pd
 from .sweep import CELL_KEYS
 
 #: provenance entries kept as columns (prefixed ``prov_``); the rest stays in the JSON
-PROVENANCE_COLUMNS = ("git_commit", "cpu_model", "python", "numpy", "scipy", "casadi", "pyomo", "ipopt", "date_utc")
+PROVENANCE_COLUMNS = ("git_commit", "git_dirty", "cpu_model", "python", "numpy", "scipy", "casadi", "pyomo", "ipopt", "date_utc")
 
 
 def flatten_record(rec: dict) -> dict:

@@ -13,7 +13,7 @@ class CasadiPrepared(Prepared):
     def __init__(self, nlp: CasadiNLP, options: dict):
         self.nlp = nlp
         prob = nlp.problem()
-        opts = {"ipopt": {**IPOPT_COMMON, **options}, "print_time": False, "error_on_fail": False}
+        opts = {"ipopt": {**IPOPT_COMMON, **options}, "print_time": False, "record_time": True, "error_on_fail": False}
         self.solver = ca.nlpsol("solver", "ipopt", prob, opts)
         self.lbx, self.ubx, self.x0 = nlp.bounds()
         self.lbg, self.ubg = nlp.constraint_bounds()

@@ -47,6 +47,7 @@ COMMON_SOURCES = sorted(
         PKG / "ocp.py", PKG / "nlp.py", PKG / "trajectory.py", PKG / "problems" / "cdpr.py",
         PKG / "problems" / "known.py", PKG / "transcriptions" / "base.py", PKG / "backends" / "base.py",
         PKG / "metrics.py", PKG / "record.py", PKG / "runner.py", PKG / "cli.py",
+        PKG / "provenance.py", PKG / "__main__.py",
     ]
 )
 

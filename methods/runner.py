@@ -1,0 +1,341 @@
+"""Run one sweep cell: build, time, solve, measure; always return exactly one run record.
+
+    record, arrays = run_cell({"problem": "cdpr", "objective": "tension", "method": "hermite_simpson",
+                               "solver": "casadi_ipopt", "nodes": 10})
+    write_outputs(record, arrays, "run.json")
+
+Spec keys are the CLI's options (``SPEC_DEFAULTS``; ``N`` is accepted for ``nodes``).
+
+Setup (parameters, problem, transcription) happens in the caller's process and raises
+``ConfigError`` / ``ValueError`` on bad input: that is a usage error, not a run. Everything
+after it, the build, the warm-up and timed solves and the metrics, runs in a forked child
+process under a wall-clock limit (``timeout``, seconds), so that every outcome is a record:
+
+- a cell above the solver's node cap (``max_nodes``): status ``not_attempted``, nothing run;
+- the limit is exceeded: the child is killed, status ``timeout``, error "exceeded N s";
+- any exception: status ``error``, error = stage, the raising frame and the exception;
+  the fields measured before it (size, build time, solver outcome) are kept;
+- the child dies (e.g. a segfault in a solver library): status ``error`` with its exit code.
+
+Timing (metrics.md): ``t_build_s`` times ``backend.prepare`` (transcription, back-end model,
+derivative set-up, solver creation); then one warm-up solve and ``repeats`` timed solves of
+``prepared.solve()``, from the same initial guess; ``t_solve_s`` is their median (min and max
+recorded, all of them in ``diagnostics``), ``t_ipopt_s`` the median of the solver's own
+reported time. The last solve is the one measured. ``success`` is recomputed the same way
+for every solver: converged AND ``nlp.violation(w, g)`` <= 1e-6.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import multiprocessing as mp
+import signal
+import statistics
+import time
+import traceback
+from dataclasses import dataclass, field
+from typing import Any
+
+from .backends import SOLVERS, TOLERANCES, get_solver
+from .config import ConfigError, load_params
+from .metrics import compute_metrics
+from .ocp import OCP
+from .problems import OBJECTIVES, PROBLEMS, make_problem
+from .provenance import provenance
+from .record import STATUS_ERROR, STATUS_NOT_ATTEMPTED, STATUS_TIMEOUT, is_success, jsonable, new_record
+from .transcriptions import METHODS, Transcription
+
+#: every spec key, with its default (None: not given; the parameter file or defaults decide)
+SPEC_DEFAULTS: dict[str, Any] = {
+    "problem": "cdpr",
+    "objective": "tension",
+    "method": None,
+    "solver": None,
+    "nodes": None,
+    "cable_sign": None,
+    "kinematics": None,
+    "tolerances": "tight",
+    "repeats": 5,
+    "timeout": 600.0,
+    "max_nodes": None,
+    "params": None,
+    "T_max": None,
+    "Fz_min": None,
+    "Fz_max": None,
+    "inertia": None,
+    "segments": None,
+    "degree": None,
+    "options": None,  # further method options, {name: value}
+}
+#: options that only the CDPR problem has
+CDPR_ONLY = ("params", "T_max", "Fz_min", "Fz_max", "inertia")
+#: spelling of a spec key on the command line, for messages
+CLI_NAMES = {"params": "--params", "T_max": "--T-max", "Fz_min": "--Fz-min", "Fz_max": "--Fz-max",
+             "inertia": "--inertia", "nodes": "--nodes", "repeats": "--repeats", "timeout": "--timeout",
+             "max_nodes": "--max-nodes"}
+
+
+@dataclass
+class Cell:
+    """A validated cell: its record keys, its OCP and its (not yet built) transcription."""
+
+    spec: dict
+    keys: dict
+    ocp: OCP
+    transcription: Transcription
+    parameters: dict = field(default_factory=dict)
+
+
+def _choice(spec: dict, key: str, allowed) -> str:
+    val = spec[key]
+    if val not in allowed:
+        raise ConfigError(f"unknown {key} {val!r}; choose one of: {', '.join(allowed)}")
+    return val
+
+
+def normalize_spec(spec: dict) -> dict:
+    """Defaults filled in, ``N`` -> ``nodes``, unknown keys rejected."""
+    spec = dict(spec)
+    if "N" in spec:
+        n = spec.pop("N")
+        if spec.get("nodes") not in (None, n):
+            raise ConfigError(f"spec gives both N = {n} and nodes = {spec['nodes']}")
+        spec["nodes"] = n
+    unknown = set(spec) - set(SPEC_DEFAULTS)
+    if unknown:
+        raise ConfigError(f"unknown spec key '{sorted(unknown)[0]}'; allowed: {', '.join(SPEC_DEFAULTS)}")
+    return {**SPEC_DEFAULTS, **spec}
+
+
+def method_options(spec: dict) -> dict:
+    opts = dict(spec.get("options") or {})
+    for key in ("segments", "degree"):
+        if spec.get(key) is not None:
+            opts[key] = spec[key]
+    return opts
+
+
+def resolve(spec: dict) -> Cell:
+    """Validate a spec and set up its cell. Raises ``ConfigError``/``ValueError`` on bad input."""
+    spec = normalize_spec(spec)
+    problem = _choice(spec, "problem", PROBLEMS)
+    method = _choice(spec, "method", tuple(METHODS))
+    solver = _choice(spec, "solver", tuple(SOLVERS))
+    tolerances = _choice(spec, "tolerances", tuple(TOLERANCES))
+    N = spec["nodes"]
+    if isinstance(N, bool) or not isinstance(N, int):
+        raise ConfigError(f"--nodes must be an integer, got {N!r}")
+    cls = METHODS[method]
+    opts = method_options(spec)
+    # the class's minimum; with method options (e.g. a B-spline degree) the constructor
+    # knows better and raises its own ValueError below
+    if not opts and N < cls.min_nodes:
+        raise ConfigError(f"method '{method}' needs --nodes >= {cls.min_nodes}, got {N}")
+    v = spec["repeats"]
+    if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+        raise ConfigError(f"--repeats must be an integer >= 1, got {v!r}")
+    if spec["timeout"] is not None and not (isinstance(spec["timeout"], (int, float)) and spec["timeout"] > 0):
+        raise ConfigError(f"--timeout must be a positive number of seconds, got {spec['timeout']!r}")
+    cap = spec["max_nodes"]
+    if cap is not None and (isinstance(cap, bool) or not isinstance(cap, int)):
+        raise ConfigError(f"--max-nodes must be an integer, got {spec['max_nodes']!r}")
+    keys: dict = {"problem": problem, "method": method, "solver": solver, "N": N, "tolerances": tolerances,
+                  "objective": spec["objective"], "cable_sign": spec["cable_sign"], "kinematics": spec["kinematics"]}
+    parameters: dict = {}
+    if problem == "cdpr":
+        objective = _choice(spec, "objective", OBJECTIVES)
+        model = {k: spec[k] for k in ("cable_sign", "kinematics") if spec[k] is not None}
+        params = load_params(spec["params"], overrides={"model": model} if model else None)
+        # CLI bounds and inertia override the parameter file (validated again: lower <= upper)
+        repl = {name: float(spec[key]) for key, name in (("T_max", "T_max"), ("Fz_min", "Fz_min"),
+                                                         ("Fz_max", "Fz_max"), ("inertia", "I")) if spec[key] is not None}
+        if repl:
+            params = params.replace(**repl)
+        ocp = make_problem("cdpr", params, objective)
+        parameters = params.as_tree()
+        keys.update(objective=objective, cable_sign=params.cable_sign, kinematics=params.kinematics,
+                    T_max=params.T_max, Fz_min=params.Fz_min, Fz_max=params.Fz_max, I=params.I,
+                    params_file=str(spec["params"]) if spec["params"] else "")
+    else:
+        given = [CLI_NAMES[k] for k in CDPR_ONLY if spec[k] is not None]
+        if given:
+            raise ConfigError(f"{', '.join(given)} {'applies' if len(given) == 1 else 'apply'} only to --problem cdpr, "
+                              f"not to '{problem}'")
+        # objective/cable sign are recorded as given (they keep the sweep's cell keys) but a
+        # known-optimum problem has its own cost and model
+        ocp = make_problem(problem)
+    transcription = cls(ocp, N, **opts)  # raises ValueError on a bad N or option
+    # the options in effect (a method stores its defaults in ``options`` too, e.g. LGR's segments = 1)
+    effective = {**opts, **dict(getattr(transcription, "options", None) or {})}
+    keys.update(segments=effective.pop("segments", None), degree=effective.pop("degree", None),
+                method_options=",".join(f"{k}={v}" for k, v in sorted(effective.items())))
+    return Cell(spec=spec, keys=keys, ocp=ocp, transcription=transcription, parameters=parameters)
+
+
+# --- the child: build, solve, measure -------------------------------------------------------
+def _error_message(stage: str, exc: BaseException) -> str:
+    frames = traceback.extract_tb(exc.__traceback__)
+    where = ""
+    if frames:
+        fr = frames[-1]
+        where = f'File "{fr.filename}", line {fr.lineno}, in {fr.name}: '
+    text = str(exc).strip().splitlines()
+    return f"{stage}: {where}{type(exc).__name__}" + (f": {text[0]}" if text else "")
+
+
+def execute(cell: Cell, report=None) -> tuple[dict, dict | None]:
+    """Build, solve and measure a cell in this process; ``report(fields)`` gets partial results.
+
+    Never raises for a failure of the run: returns (fields, arrays or None), with
+    ``status = 'error'`` and the message when something raised.
+    """
+    spec = cell.spec
+    out: dict = {"repeats": spec["repeats"], "diagnostics": {}}
+    arrays = None
+    stage = "build"
+
+    def tell():
+        if report is not None:
+            report(dict(out))
+
+    try:
+        backend = get_solver(spec["solver"])  # imports the back end: not timed
+        t0 = time.perf_counter()
+        prepared = backend.prepare(cell.transcription, spec["tolerances"])
+        out["t_build_s"] = time.perf_counter() - t0
+        out["n_var"], out["n_con"] = int(prepared.nlp.n_var), int(prepared.nlp.n_con)
+        out["diagnostics"]["stage"] = stage = "solve"
+        tell()
+        prepared.solve()  # warm-up
+        times, own = [], []
+        res = None
+        for _ in range(spec["repeats"]):
+            t0 = time.perf_counter()
+            res = prepared.solve()
+            times.append(time.perf_counter() - t0)
+            own.append(res.solver_time_s)
+        out.update(t_solve_s=statistics.median(times), t_solve_min_s=min(times), t_solve_max_s=max(times),
+                   t_ipopt_s=statistics.median(own) if all(v is not None for v in own) else None,
+                   status=str(res.status), converged=bool(res.converged), iterations=int(res.iterations),
+                   cost=float(res.cost))
+        out["diagnostics"].update(t_solve_all_s=times, t_solver_own_all_s=own, solver_extra=jsonable(res.extra))
+        out["diagnostics"]["stage"] = stage = "check"
+        out["max_violation"] = prepared.nlp.violation(res.w, res.g)
+        out["success"] = is_success(res.converged, out["max_violation"])
+        out["diagnostics"]["stage"] = stage = "metrics"
+        tell()
+        traj = cell.transcription.trajectory(prepared.nlp.unpack(res.w))
+        metrics, arrays = compute_metrics(traj, cell.ocp, with_arrays=True)
+        out.update(metrics)
+        out["diagnostics"]["stage"] = "done"
+    except Exception as exc:  # noqa: BLE001 - every failure becomes a record
+        if "status" in out:
+            out["diagnostics"]["solver_status"] = out["status"]
+        out.update(status=STATUS_ERROR, success=False, error=_error_message(stage, exc))
+        out["diagnostics"]["traceback"] = traceback.format_exc()
+        arrays = None
+    return out, arrays
+
+
+def _die_with_parent() -> None:
+    """Linux: have the kernel kill this child if the parent dies (PR_SET_PDEATHSIG)."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
+
+
+def _child(cell: Cell, conn) -> None:
+    _die_with_parent()
+    try:
+        out, arrays = execute(cell, report=lambda fields: conn.send(("partial", fields)))
+        conn.send(("done", out, arrays))
+    finally:
+        conn.close()
+
+
+def _signal_name(code: int) -> str:
+    try:
+        return f" ({signal.Signals(-code).name})" if code < 0 else ""
+    except ValueError:
+        return ""
+
+
+def run_isolated(cell: Cell, timeout: float | None) -> tuple[dict, dict | None]:
+    """``execute`` in a forked child under a wall-clock limit; a timeout or crash is a record."""
+    ctx = mp.get_context("fork")
+    recv, send = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=_child, args=(cell, send), daemon=True, name="methods-cell")
+    start = time.monotonic()
+    proc.start()
+    send.close()
+    partial: dict = {}
+    result = None
+    timed_out = False
+    try:
+        while True:
+            remaining = None if timeout is None else timeout - (time.monotonic() - start)
+            if remaining is not None and remaining <= 0:
+                timed_out = True
+                break
+            if not recv.poll(remaining):
+                timed_out = True
+                break
+            try:
+                msg = recv.recv()
+            except EOFError:
+                break  # the child died without a result
+            if msg[0] == "partial":
+                partial = msg[1]
+            else:
+                result = (msg[1], msg[2])
+                break
+    finally:
+        if proc.is_alive() and result is None:
+            proc.kill()
+        proc.join(30 if result is not None else None)
+        if proc.is_alive():  # pragma: no cover - a child stuck after sending its result
+            proc.kill()
+            proc.join()
+        recv.close()
+    if result is not None:
+        return result
+    out = dict(partial)
+    out.setdefault("repeats", cell.spec["repeats"])
+    diag = dict(out.get("diagnostics") or {})
+    stage = diag.get("stage", "build")
+    if "status" in out:
+        diag["solver_status"] = out["status"]
+    if timed_out:
+        out.update(status=STATUS_TIMEOUT, success=False, error=f"exceeded {timeout:g} s (during {stage})")
+    else:
+        code = proc.exitcode
+        out.update(status=STATUS_ERROR, success=False,
+                   error=f"{stage}: the solve process died with exit code {code}{_signal_name(code)}")
+        diag["exit_code"] = code
+    out["diagnostics"] = diag
+    return out, None
+
+
+def run_cell(spec: dict | Cell, isolate: bool = True) -> tuple[dict, dict | None]:
+    """One record (and the trajectory arrays, or None) for a cell spec (or a resolved ``Cell``).
+
+    Raises ``ConfigError``/``ValueError`` only for a bad spec; every outcome of the run is a
+    record. ``isolate=False`` runs in this process, without the time limit (for debugging).
+    """
+    cell = spec if isinstance(spec, Cell) else resolve(spec)
+    rec = new_record(**cell.keys, parameters=cell.parameters, repeats=cell.spec["repeats"])
+    cap = cell.spec["max_nodes"]
+    if cap is not None and cell.keys["N"] > cap:
+        rec.update(status=STATUS_NOT_ATTEMPTED, success=False,
+                   diagnostics={"note": f"N = {cell.keys['N']} is above the node cap {cap} of {cell.keys['solver']}"},
+                   provenance=provenance(cell.keys["solver"]))
+        return rec, None
+    timeout = cell.spec["timeout"]
+    fields, arrays = run_isolated(cell, None if timeout is None else float(timeout)) if isolate else execute(cell)
+    rec.update(fields)
+    rec["provenance"] = provenance(cell.keys["solver"])
+    return rec, arrays
+
+
+__all__ = ["SPEC_DEFAULTS", "Cell", "execute", "normalize_spec", "resolve", "run_cell", "run_isolated"]
