@@ -10,13 +10,17 @@ the figures then include it with no other edit.
 from __future__ import annotations
 
 from .base import Transcription
+from .bspline import BSplineCollocation
 from .hermite_simpson import HermiteSimpson, HermiteSimpsonCompressed
+from .lgr import LGR
 from .trapezoid import Trapezoid
 
 METHODS: dict[str, type[Transcription]] = {
     "trapezoid": Trapezoid,
     "hermite_simpson": HermiteSimpson,
     "hermite_simpson_compressed": HermiteSimpsonCompressed,
+    "lgr": LGR,
+    "bspline": BSplineCollocation,
 }
 
 

@@ -44,6 +44,11 @@ class Transcription:
     def trajectory(self, values: dict[str, np.ndarray]) -> Trajectory:
         raise NotImplementedError
 
+    def collocation_times(self, values: dict[str, np.ndarray]) -> np.ndarray:
+        """Times (s) at which the NLP enforces x' = f. Default: every NLP point; methods
+        with non-collocated points (LGR's final node, B-spline ends) override this."""
+        return self.trajectory(values).t_points
+
     # --- helpers shared by the methods -------------------------------------------------
     def _time_span(self, nlp: NLP):
         """span = tf - t0: a float, or an NLP variable for a free final time."""

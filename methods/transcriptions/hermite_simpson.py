@@ -15,6 +15,9 @@ the two variants differ only in the midpoint control ubar_k:
   (Kelly 2017 uses "separated/compressed" for whether xbar is a variable; here xbar is
   always the Hermite expression above and the names follow the project spec.)
 
+State bounds are NLP variable bounds, so they hold at the nodes only (the midpoint state
+is an expression); control bounds and path constraints hold at nodes and midpoints.
+
 Interpolant: controls piecewise quadratic through u_k, ubar_k, u_{k+1} (linear in the
 compressed form); states piecewise cubic Hermite through (x_k, f_k), (x_{k+1}, f_{k+1}),
 which passes through xbar_k at the midpoint.

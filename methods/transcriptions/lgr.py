@@ -1,0 +1,196 @@
+"""Legendre-Gauss-Radau (LGR) pseudospectral collocation: GPOPS-II's method (Garg et al. 2010;
+Patterson & Rao 2014), shown as "LGR (GPOPS-II's method)".
+
+Mesh. The scaled horizon tau in [0, 1] is split into S equal segments (option ``segments``,
+default 1: the global pseudospectral method; S > 1: an h-mesh of S intervals). Each segment
+has n_c = (N - 1) / S LGR collocation points s_0 = -1 < s_1 < ... < s_{n_c-1} < 1 and the
+non-collocated end point s = +1. Adjacent segments share their boundary node, so there are
+S n_c + 1 = N nodes in all (the paper's N), and the states and controls are continuous.
+
+Variables. States and controls are NLP variables at all N nodes, as in dymos' Radau
+transcription. The state is the Lagrange polynomial of degree n_c through a segment's
+n_c + 1 nodes, and so is the control: the control interpolant is the Lagrange polynomial
+through the same nodes, and u' at the collocation points is the differentiation matrix D
+(n_c x (n_c + 1)) applied to the control values.
+
+The final control. The last node of the phase is not collocated, so its control u_N enters
+neither the dynamics nor the quadrature; it enters only through u' (D has a column for the
+end node), i.e. only through a J2-type cost. Option ``final_control``:
+
+- ``"extrapolated"`` (default): u_N is constrained to the extrapolation to +1 of the
+  polynomial of degree n_c - 1 through the last segment's collocated controls. This is
+  GPOPS-II's convention (controls live on the collocation points; the final control is the
+  interpolant's value), and it makes u_N well defined for every cost. The last segment's
+  control then has degree n_c - 1, so the LGR rule (exact to degree 2 n_c - 2) integrates
+  u^2 and u'^2 of the interpolant exactly there. (In the other segments of an h-mesh the
+  control has degree n_c: u'^2 is integrated exactly, u^2 is not.)
+- ``"free"`` (dymos): u_N is a free variable. For costs without u' (J1, minimum time, the
+  LQ tests) it is then undetermined: IPOPT leaves it wherever its barrier puts it (the
+  middle of its bounds), and the Lagrange control interpolant swings to it on the last
+  interval, so re-simulation under that interpolant misses the target (CDPR, J1, N = 10:
+  the final tensions sit at 255 N, F_z at 1000 N). Under J2 the final tensions are
+  determined, but only by the cost: they enter u' at the collocation points and no defect,
+  so the optimiser uses them to lower J2 below what the dynamics allow (CDPR, paper sign,
+  N = 20: J2 = 18.6475 against J2* ~ 18.6640, and 18.7111 with "extrapolated"); F_z, in
+  no cost, stays undetermined. The quadrature of u'^2 (degree 2 n_c - 2) is still exact.
+
+Defects (scaled like the other methods, base.py ``_defect``): with h_s the segment's time
+length, dt/ds = h_s / 2 and on each segment
+
+    (D X_s) / (h_s / 2) - F(X_c, U_c) = 0   at the n_c collocation points,
+
+the rate form of GPOPS-II's D X - (h_s / 2) F = 0.
+
+Cost: LGR quadrature on each segment, sum_i (h_s / 2) w_i L(t_i, x_i, u_i, u'_i), over the
+collocation points only (the end point has no weight), plus the Mayer term at the final node.
+Path constraints and bounds hold at all N nodes.
+
+Interpolant: the Lagrange polynomial per segment for states and controls, its derivative
+(the node derivatives D X, interpolated exactly through the same nodes) for x' and u'.
+``mesh`` is the node times (which include the segment boundaries), so that the dense grid
+of the metrics has >= 50 points per node interval; the segment boundaries are
+``segment_times(values)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..collocation_points import barycentric_weights, differentiation_matrix, lagrange_matrix, lgr_nodes, lgr_points
+from ..nlp import object_array
+from ..trajectory import Trajectory
+from .base import Transcription
+
+FINAL_CONTROL = ("extrapolated", "free")
+
+
+def _seq(a) -> list:
+    """A lifted function's argument as a list (back ends pass size-1 arguments as scalars)."""
+    return list(a) if isinstance(a, (list, tuple, np.ndarray)) else [a]
+
+
+def _one(a):
+    """A lifted function's size-1 argument as a scalar."""
+    return _seq(a)[0]
+
+
+class LGR(Transcription):
+    name = "lgr"
+    label = "LGR (GPOPS-II's method)"
+    min_nodes = 3
+
+    def __init__(self, ocp, N, segments: int = 1, final_control: str = "extrapolated", **options):
+        super().__init__(ocp, N, segments=segments, final_control=final_control, **options)
+        if options:
+            raise ValueError(f"method 'lgr': unknown options {sorted(options)}; allowed: segments, final_control")
+        S = int(segments)
+        if S < 1 or S != segments:
+            raise ValueError(f"method 'lgr': segments must be a positive integer, got {segments}")
+        if (self.N - 1) % S:
+            raise ValueError(f"method 'lgr': N - 1 = {self.N - 1} must be divisible by segments = {S}")
+        if final_control not in FINAL_CONTROL:
+            raise ValueError(f"method 'lgr': final_control must be one of {FINAL_CONTROL}, got {final_control!r}")
+        self.segments = S
+        self.final_control = final_control
+        self.n_c = (self.N - 1) // S  # collocation points per segment
+        self.s_col, self.w_col = lgr_points(self.n_c)  # on [-1, 1)
+        self.s_nodes = lgr_nodes(self.n_c)  # plus +1
+        self.D_full = differentiation_matrix(self.s_nodes)  # (n_c + 1, n_c + 1), for the interpolant
+        self.D = self.D_full[: self.n_c]  # (n_c, n_c + 1): d/ds at the collocation points
+        self.tau_bounds = np.linspace(0.0, 1.0, S + 1)  # segment boundaries in tau
+        self.dtau = 1.0 / S
+        self.tau = np.concatenate(
+            [self.tau_bounds[k] + (self.s_col + 1.0) / 2.0 * self.dtau for k in range(S)] + [[1.0]])
+
+    def _segment_nodes(self, k: int) -> slice:
+        """Indices of segment k's n_c + 1 nodes (its last node is the next segment's first)."""
+        return slice(k * self.n_c, (k + 1) * self.n_c + 1)
+
+    def build(self, nlp):
+        ocp, N, nc, nx, nu = self.ocp, self.N, self.n_c, self.ocp.n_x, self.ocp.n_u
+        span = self._time_span(nlp)
+        free = not self._is_number(span)
+        f, L, g = self._lift(nlp)
+        X = self._state_vars(nlp, "x", self.tau)  # (N, n_x)
+        U = self._control_vars(nlp, "u", self.tau)  # (N, n_u)
+        t = ocp.t0 + self.tau * span
+        half = self.dtau / 2.0  # dtau/ds on every segment: t = t_a + (s + 1) * span * half
+        n = nc + 1  # nodes per segment
+
+        # One lifted function per quantity at a collocation point, taking the point's row d
+        # of D as an argument: the same expressions as D @ X, built once (``NLP.lift``).
+        def defect_at(d, Xs, x, u, ti, sp):
+            d, Xs = _seq(d), _seq(Xs)
+            dx = [sum(d[j] * Xs[j * nx + k] for j in range(n)) for k in range(nx)]  # dx/ds
+            F = f(_one(ti), object_array(_seq(x)), object_array(_seq(u)))
+            sp = _one(sp)
+            # _defect's two forms (base.py): the rate equation, times span if tf is free
+            return [dx[k] / half - sp * F[k] if free else dx[k] / (sp * half) - F[k] for k in range(nx)]
+
+        defect = nlp.lift(defect_at, (n, n * nx, nx, nu, 1, 1), nx)
+        if L is not None:
+            def lagrange_at(d, Us, x, u, ti, sp):
+                d, Us = _seq(d), _seq(Us)
+                ud = object_array([sum(d[j] * Us[j * nu + k] for j in range(n)) / (_one(sp) * half) for k in range(nu)])
+                return (L(_one(ti), object_array(_seq(x)), object_array(_seq(u)), ud),)
+
+            lagrange = nlp.lift(lagrange_at, (n, n * nu, nx, nu, 1, 1), 1)
+        defects, J = [], None if L is None else 0.0
+        for seg in range(self.segments):
+            idx = self._segment_nodes(seg)
+            Xs, Us, ts = X[idx], U[idx], t[idx]
+            for i in range(nc):
+                defects.extend(defect(self.D[i], Xs.ravel(), Xs[i], Us[i], ts[i], span))
+                if L is not None:
+                    J = J + span * half * self.w_col[i] * lagrange(self.D[i], Us.ravel(), Xs[i], Us[i], ts[i], span)[0]
+        nlp.constrain("defects", object_array(defects))
+        if self.final_control == "extrapolated":
+            # u_N = the value at s = +1 of the degree n_c - 1 polynomial through the last
+            # segment's collocated controls (GPOPS-II's final control)
+            e = lagrange_matrix(self.s_col, [1.0])[0]
+            Uc = U[N - 1 - nc:N - 1]
+            nlp.constrain("final_control", object_array(
+                [U[N - 1][k] - sum(e[j] * Uc[j][k] for j in range(nc)) for k in range(nu)]))
+        self._boundary_conditions(nlp, X[0], X[-1])
+        self._path_constraints(nlp, g, "path", t, X, U)
+        self._objective(nlp, J, span, X[-1])
+
+    # --- solutions --------------------------------------------------------------------
+    def node_times(self, values) -> np.ndarray:
+        return self.ocp.t0 + self.tau * (self._tf_value(values) - self.ocp.t0)
+
+    def collocation_times(self, values) -> np.ndarray:
+        """Times where the dynamics are collocated: all nodes but the phase's final one."""
+        return self.node_times(values)[:-1]
+
+    def trajectory(self, values):
+        ocp = self.ocp
+        tf = self._tf_value(values)
+        t = self.node_times(values)
+        X, U = np.asarray(values["x"], float), np.asarray(values["u"], float)
+        h = (tf - ocp.t0) * self.dtau
+        bounds = self.segment_times(values)
+        # per segment: values and d/dt at its nodes (D_full is exact for the degree-n_c
+        # polynomial, and its derivative is interpolated exactly through the same nodes)
+        stack = lambda V: np.stack([V[self._segment_nodes(k)] for k in range(self.segments)])  # noqa: E731
+        Xs, Us = stack(X), stack(U)  # (S, n_c + 1, n)
+        data = (Xs, np.einsum("ij,sjn->sin", self.D_full, Xs) * (2.0 / h),
+                Us, np.einsum("ij,sjn->sin", self.D_full, Us) * (2.0 / h))
+        s_nodes, w_bary = self.s_nodes, barycentric_weights(self.s_nodes)
+
+        def evaluator(V):
+            def ev(tq):
+                tq = np.atleast_1d(np.asarray(tq, float)).ravel()
+                k = np.clip(np.searchsorted(bounds, tq, side="right") - 1, 0, self.segments - 1)
+                M = lagrange_matrix(s_nodes, 2.0 * (tq - bounds[k]) / h - 1.0, w_bary)  # (T, n_c + 1)
+                return np.einsum("tj,tjn->nt", M, V[k])
+            return ev
+
+        return Trajectory(
+            method=self.name, t0=ocp.t0, tf=tf, mesh=t, t_points=t, x_points=X.T, u_points=U.T,
+            x=evaluator(data[0]), xdot=evaluator(data[1]), u=evaluator(data[2]), udot=evaluator(data[3]),
+        )
+
+    def segment_times(self, values) -> np.ndarray:
+        """The segment boundaries in seconds (the interpolant's breakpoints)."""
+        return self.ocp.t0 + self.tau_bounds * (self._tf_value(values) - self.ocp.t0)
