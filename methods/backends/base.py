@@ -27,7 +27,8 @@ TOLERANCES: dict[str, dict[str, dict]] = {
 
 #: IPOPT options common to both IPOPT back ends (the same IPOPT build is not guaranteed:
 #: CasADi bundles its own; pyomo_ipopt uses cyipopt-wheels' build; versions are recorded).
-IPOPT_COMMON = {"print_level": 0, "sb": "yes", "linear_solver": "mumps", "hessian_approximation": "exact"}
+IPOPT_COMMON = {"print_level": 0, "sb": "yes", "linear_solver": "mumps", "hessian_approximation": "exact",
+                "honor_original_bounds": "yes"}
 
 
 def solver_options(tolerances: str, family: str) -> dict:

@@ -15,16 +15,20 @@ class CasadiPrepared(Prepared):
         prob = nlp.problem()
         opts = {"ipopt": {**IPOPT_COMMON, **options}, "print_time": False, "record_time": True, "error_on_fail": False}
         self.solver = ca.nlpsol("solver", "ipopt", prob, opts)
+        # IPOPT reports f and g at its last iterate; honor_original_bounds then moves x back
+        # inside the bounds (~1e-8). Evaluate both at the x returned, as the Pyomo back end does.
+        self.fg = ca.Function("fg", [prob["x"]], [prob["f"], prob["g"]])
         self.lbx, self.ubx, self.x0 = nlp.bounds()
         self.lbg, self.ubg = nlp.constraint_bounds()
 
     def solve(self) -> SolveResult:
         sol = self.solver(x0=self.x0, lbx=self.lbx, ubx=self.ubx, lbg=self.lbg, ubg=self.ubg)
         st = self.solver.stats()
+        f, g = self.fg(sol["x"])
         return SolveResult(
             w=np.asarray(sol["x"]).ravel(),
-            cost=float(sol["f"]),
-            g=np.asarray(sol["g"]).ravel(),
+            cost=float(f),
+            g=np.asarray(g).ravel(),
             status=str(st.get("return_status", "unknown")),
             converged=bool(st.get("success", False)),
             iterations=int(st.get("iter_count", -1)),
