@@ -14,10 +14,12 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/paper.smk"
 
 
 rule all:
     input:
         TABLES,
         FIGURES,
+        PAPER_ARTIFACTS if config.get("paper_artifacts", True) else [],
     default_target: True

@@ -16,7 +16,7 @@ from .config import CABLE_SIGNS, ConfigError, load_params
 from .problems import OBJECTIVES, PROBLEMS
 from .transcriptions import METHODS
 
-TOP_KEYS = {"problem", "results", "repeats", "timeout_s", "node_caps", "sweeps", "resources", "params"}
+TOP_KEYS = {"problem", "results", "repeats", "timeout_s", "node_caps", "sweeps", "resources", "params", "paper_artifacts"}
 SWEEP_AXES = {
     "methods": tuple(METHODS),
     "solvers": tuple(SOLVERS),

@@ -2,6 +2,9 @@
 problem: cdpr
 results: results/ci          # kept apart from the full run
 repeats: 1
+# paper_figures/ are built from the full run only (they need its N = 10 variant cells and
+# its repeats); the CI checks the artifact code on fixtures in tests/test_paper_artifacts.py
+paper_artifacts: false
 timeout_s: 300
 node_caps:
   casadi_ipopt: 20

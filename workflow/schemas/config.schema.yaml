@@ -11,6 +11,9 @@ properties:
   results: {type: string, description: "output directory for run records and tables"}
   repeats: {type: integer, minimum: 1, description: "timed solves after one warm-up"}
   timeout_s: {type: number, exclusiveMinimum: 0, description: "per-cell wall-clock limit (s)"}
+  paper_artifacts:
+    type: boolean
+    description: "build paper_figures/ (Tables 3-5, Figs. 6-8, findings) in rule all; false for CI"
   params:
     type: object
     description: "overrides of methods/data/cdpr.yaml (validated by methods.config)"
