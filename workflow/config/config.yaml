@@ -6,11 +6,13 @@ results: results          # where run records and tables go (relative to the rep
 repeats: 5                # R: timed solves after one warm-up, median reported (metrics.md)
 timeout_s: 900            # per-cell wall-clock limit; beyond it the record says "timeout"
 # Per-solver node caps: a cell above its cap is recorded as not_attempted, not dropped.
-# SLSQP is dense (O(n^3) per iteration in the number of variables), so it is capped low.
+# SLSQP is dense (O(n^3) per iteration in the number of variables), so it is capped low:
+# measured on this 2-core machine, Hermite-Simpson/tension at N = 40 (556 variables) took
+# 1448 SLSQP iterations and ~600 s per solve, against ~1 s at N = 10.
 node_caps:
   casadi_ipopt: 320
   pyomo_ipopt: 320
-  scipy_slsqp: 40
+  scipy_slsqp: 20
 sweeps:
   main:                   # method x N x solver x objective, the paper's sign and tight tolerances
     methods: [trapezoid, hermite_simpson, hermite_simpson_compressed, lgr, bspline]

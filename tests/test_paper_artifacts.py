@@ -1,0 +1,283 @@
+"""The paper artifacts (methods/paper.py, workflow/scripts/paper_*.py, findings.py) from
+synthetic run records written with the project's own record writer (same schema as a
+real sweep): tables compute ratios and differences right and mark what they must,
+findings say "not confirmed" when the evidence says so, figures are byte-deterministic,
+and each artifact asks Snakemake for exactly its own cells."""
+
+import math
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from methods import paper as P
+from methods.plotting import save_figure
+from methods.record import new_record, write_outputs
+from methods.sweep import CELL_PATH, cells
+
+ROOT = Path(__file__).resolve().parent.parent
+PAPER_CSV = ROOT / "paper_figures" / "paper_values.csv"
+SNAKEMAKE = ROOT / ".venv" / "bin" / "snakemake"
+
+
+# --- fixtures --------------------------------------------------------------------------
+def _arrays(level: float, swing: float, n_points: int = 10, n_dense: int = 91) -> dict:
+    """A smooth synthetic trajectory: tensions level + swing sin(pi t / 2), F_z about m g."""
+    t_pts, t = np.linspace(0.0, 2.0, n_points), np.linspace(0.0, 2.0, n_dense)
+
+    def controls(tt):
+        s = np.sin(np.pi * tt / 2)
+        return np.vstack([level + swing * s, level + 0.5 * swing * s, level + 0.8 * swing * s, 980.6 + 50 * s])
+
+    def states(tt):
+        r = tt / 2.0
+        return np.vstack([0.5 + 0.5 * r, 0.5 * np.ones_like(tt), 0.35 * r, 0.2 * np.ones_like(tt), 0.2 * r,
+                          0.1 * np.ones_like(tt)])
+
+    return dict(t_points=t_pts, x_points=states(t_pts), u_points=controls(t_pts), mesh=t_pts, t_dense=t,
+                x_dense=states(t), xdot_dense=np.zeros((6, n_dense)), u_dense=controls(t),
+                udot_dense=np.zeros((4, n_dense)), x_sim_dense=states(t),
+                state_names=np.array(["z", "z_dot", "alpha", "alpha_dot", "beta", "beta_dot"]),
+                control_names=np.array(["T1", "T2", "T3", "Fz"]))
+
+
+def write_cell(root: Path, objective="tension", method="hermite_simpson", solver="casadi_ipopt", cable_sign="paper",
+               tolerances="tight", N=10, cost=400.0, t_solve=0.05, t_build=0.2, success=True, status=None,
+               arrays=None, **extra) -> Path:
+    """One record + NPZ under ``root`` at the sweep's own path, via methods.record.write_outputs."""
+    c = P.cell(objective, method, solver, cable_sign, tolerances, N)
+    path = root / CELL_PATH.format(**c)
+    rec = new_record(
+        problem="cdpr", objective=objective, method=method, solver=solver, N=N, cable_sign=cable_sign,
+        kinematics="paper", tolerances=tolerances, T_max=500.0, Fz_min=0.0, Fz_max=2000.0, I=1.0,
+        degree=5 if method == "bspline" else None,
+        status=status or ("Solve_Succeeded" if success else "Maximum_Iterations_Exceeded"), success=success,
+        converged=success, n_var=100, n_con=60, iterations=20, t_build_s=t_build, t_solve_s=t_solve,
+        t_solve_min_s=t_solve, t_solve_max_s=t_solve, repeats=3, cost=cost, cost_dense=cost,
+        J1_dense=extra.pop("J1_dense", cost), J2_dense=extra.pop("J2_dense", cost / 2), defect_max=1e-2,
+        min_tension_nodes=10.0, min_tension_dense=extra.pop("min_tension_dense", 10.0), max_violation=1e-9,
+        parameters={"ocp": {"F_allow": 10.0, "t_f": 2.0, "T_max": 500.0}, "inertia": {"m": 100.0, "I": 1.0}},
+        provenance={"cpu_model": "Test CPU @ 1 GHz", "cpu_count": 2, "threads": {"OMP_NUM_THREADS": "1"}},
+        **extra)
+    write_outputs(rec, arrays if arrays is not None else _arrays(10.0 + cost / 100, 5.0), path)
+    return path
+
+
+@pytest.fixture
+def paper_values():
+    return P.load_paper_values(PAPER_CSV)
+
+
+# --- cells and rules -------------------------------------------------------------------
+def test_table_cells_are_all_in_the_full_configs_sweep():
+    full = yaml.safe_load((ROOT / "workflow" / "config" / "config.yaml").read_text())
+    swept = {tuple(sorted(c.items())) for c in cells(full)}
+    methods = full["sweeps"]["variants"]["methods"]
+    for art in P.CELL_ARTIFACTS:
+        need = P.artifact_cells(art, methods)
+        assert need, art
+        missing = [c for c in need if tuple(sorted(c.items())) not in swept]
+        assert not missing, f"{art} needs cells outside config.yaml's sweeps: {missing[:2]}"
+    t3 = P.artifact_cells("table3", methods)
+    assert len(t3) == len(methods) * 3 * 2 * 2 and {c["objective"] for c in t3} == {"tension"}
+    assert {c["N"] for c in t3} == {10}
+    assert len(P.artifact_cells("fig8", methods)) == 2
+
+
+@pytest.mark.skipif(not SNAKEMAKE.exists() and shutil.which("snakemake") is None, reason="snakemake not installed")
+def test_one_artifact_asks_only_for_its_own_cells(tmp_path):
+    exe = str(SNAKEMAKE) if SNAKEMAKE.exists() else "snakemake"
+    proc = subprocess.run([exe, "-n", "--cores", "1", "--quiet", "rules", "--configfile", "workflow/config/ci.yaml",
+                           "--config", f"results={tmp_path}", "--", "paper_figures/fig6.pdf"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    counts = {}
+    for line in out.splitlines():  # the "Job stats" table: "<rule>  <count>"
+        m = re.fullmatch(r"(\w+)\s+(\d+)", line.strip())
+        if m and m.group(1) != "total":
+            counts.setdefault(m.group(1), m.group(2))
+    n_methods = len(P.artifact_cells("fig6", list(yaml.safe_load(
+        (ROOT / "workflow" / "config" / "config.yaml").read_text())["sweeps"]["variants"]["methods"])))
+    assert counts == {"solve": str(n_methods), "fig6": "1"}, out
+
+
+# --- Tables 3-5 ------------------------------------------------------------------------
+def test_comparison_table_ratio_percent_marks(tmp_path, paper_values):
+    paths = [
+        write_cell(tmp_path, method="hermite_simpson", cost=418.95, t_solve=0.43),  # paper: 0.86 s, 399
+        write_cell(tmp_path, method="lgr", cost=385.0, t_solve=10.31, success=False),
+        write_cell(tmp_path, method="bspline", cost=427.0 * 0.9, t_solve=0.773),
+        write_cell(tmp_path, method="trapezoid", cost=420.0, t_solve=0.01),
+    ]
+    runs = P.load_runs(paths)
+    long = P.comparison_table(runs, paper_values, "table3", solvers=["casadi_ipopt"], signs=["paper"],
+                              tolerances=["tight"])
+    hs = long[long["method"] == "hermite_simpson"].iloc[0]
+    assert hs["runtime_ratio"] == pytest.approx(0.5)
+    assert hs["cost_diff_pct"] == pytest.approx(100 * (418.95 - 399) / 399)  # +5.0 %
+    bs = long[long["method"] == "bspline"].iloc[0]
+    assert bs["runtime_ratio"] == pytest.approx(0.1) and bs["cost_diff_pct"] == pytest.approx(-10.0)
+    assert list(long["method"]) == ["hermite_simpson", "lgr", "bspline", "trapezoid"]  # paper's order first
+    assert not long.set_index("method").loc["trapezoid", "in_paper"]
+    assert math.isnan(long.set_index("method").loc["trapezoid", "runtime_ratio"])
+    assert not long.set_index("method").loc["lgr", "success"]
+
+    md = P.comparison_markdown(long, runs, paper_values)
+    rows = {ln.split(" | ")[0].lstrip("| "): ln for ln in md.splitlines() if ln.startswith("| ")}
+    assert "Trapezoid (*not in the paper*)" in rows
+    assert "LGR (GPOPS-II's method)" in rows and not any(k == "GPOPS-II" for k in rows)
+    hs_cells = rows["Hermite-Simpson"].strip("| ").split(" | ")
+    assert hs_cells[1:] == ["0.86", "399", "0.43", "0.2", "418.9", "0.5", "+5.0"]
+    assert P.FAIL_MARK in rows["LGR (GPOPS-II's method)"] and P.FAIL_MARK not in rows["Hermite-Simpson"]
+    assert "did not succeed" in md and "Maximum_Iterations_Exceeded" in md
+    assert "Intel Core i5 M480" in md and "Test CPU @ 1 GHz" in md and "orders of magnitude" in md
+    assert "F_allow = 10 N" in md and "T_max = 500 N" in md and "0 N ≤ F_z ≤ 2000 N" in md
+    tex = P.comparison_latex(long, runs, paper_values)
+    assert tex.count(r"\begin{tabular}") == 1 and "GPOPS-II's method" in tex and "_" not in "".join(
+        ln for ln in tex.replace(r"\_", "").splitlines() if not ln.startswith("%"))
+
+
+def test_comparison_table_missing_cell_is_marked(tmp_path, paper_values):
+    runs = P.load_runs([write_cell(tmp_path, method="hermite_simpson")])
+    long = P.comparison_table(runs, paper_values, "table4", methods=["hermite_simpson"], solvers=["casadi_ipopt"])
+    assert set(long["status"]) == {"missing"} and not long["success"].any()  # the fixture only has J1
+    assert "missing" in P.comparison_markdown(long, runs, paper_values)
+
+
+def test_cross_evaluation_table(tmp_path, paper_values):
+    paths = [write_cell(tmp_path, objective="tension", cost=399.0, J1_dense=399.0, J2_dense=210.0),
+             write_cell(tmp_path, objective="tension_rate", cost=19.0, J1_dense=2123.0 * 0.5, J2_dense=19.0)]
+    runs = P.load_runs(paths)
+    long = P.cross_evaluation_table(runs, paper_values)
+    a = long[long["cable_sign"] == "paper"].set_index("objective")
+    assert a.loc["tension", "paper_J1"] == 399 and a.loc["tension", "paper_J2"] == 105
+    assert a.loc["tension_rate", "paper_J1"] == 2123 and a.loc["tension_rate", "paper_J2"] == 0.95
+    assert a.loc["tension", "J2_diff_pct"] == pytest.approx(100.0)
+    assert a.loc["tension_rate", "J1_diff_pct"] == pytest.approx(-50.0)
+    assert set(long.loc[long["cable_sign"] == "physical", "status"]) == {"missing"}
+    md = P.cross_evaluation_markdown(long, runs)
+    assert "Block B: cable sign `physical`" in md
+
+
+# --- findings --------------------------------------------------------------------------
+def _speed_fixture(root, t_hs):
+    return [write_cell(root, method="hermite_simpson", t_solve=t_hs, cost=416.0),
+            write_cell(root, method="lgr", t_solve=0.02, cost=417.0),
+            write_cell(root, method="bspline", t_solve=0.03, cost=420.0)]
+
+
+def test_findings_hs_slower_is_not_confirmed(tmp_path, paper_values):
+    runs = P.load_runs(_speed_fixture(tmp_path, t_hs=0.07))
+    f = P.finding_hs_fastest(runs)
+    assert f.verdict == P.NOT_CONFIRMED and "Not confirmed" in f.summary
+    assert any("3.5× slower than LGR" in e for e in f.evidence)
+    md = P.findings_markdown(P.all_findings(runs, P.load_trajectories([]), paper_values), runs)
+    assert "**not confirmed**" in md
+
+
+def test_findings_hs_faster_is_confirmed_and_partial_counts(tmp_path):
+    runs = P.load_runs(_speed_fixture(tmp_path / "a", t_hs=0.01))
+    assert P.finding_hs_fastest(runs).verdict == P.CONFIRMED
+    paths = _speed_fixture(tmp_path / "b", t_hs=0.01) + [
+        write_cell(tmp_path / "b", method=m, solver="pyomo_ipopt", t_solve=t)
+        for m, t in (("hermite_simpson", 0.5), ("lgr", 0.1), ("bspline", 0.2))]
+    assert P.finding_hs_fastest(P.load_runs(paths)).verdict == P.PARTLY
+    assert P.finding_hs_fastest(P.load_runs([])).verdict == P.NO_DATA
+
+
+def test_findings_lgr_j2_and_degeneracy(tmp_path):
+    ok = [write_cell(tmp_path, objective="tension_rate", method="hermite_simpson", cost=18.6),
+          write_cell(tmp_path, objective="tension_rate", method="bspline", cost=19.3)]
+    runs = P.load_runs(ok + [write_cell(tmp_path, objective="tension_rate", method="lgr", cost=18.8)])
+    assert P.finding_lgr_fails_j2(runs).verdict == P.NOT_CONFIRMED
+    runs = P.load_runs(ok + [write_cell(tmp_path, objective="tension_rate", method="lgr", cost=272640.0)])
+    assert P.finding_lgr_fails_j2(runs).verdict == P.CONFIRMED
+    flat = [write_cell(tmp_path, objective="tension_rate", method="hermite_simpson", cable_sign="physical",
+                       cost=1e-14, arrays=_arrays(90.0, 0.0))]
+    runs = P.load_runs(flat)
+    f = P.finding_j2_degenerate_physical(runs, P.load_trajectories(flat))
+    assert f.verdict == P.CONFIRMED and "[90.0, 90.0]" in " ".join(f.evidence)
+
+
+def test_findings_midpoint_and_sign(tmp_path):
+    paths = [write_cell(tmp_path, method="hermite_simpson", cost=416.65, min_tension_dense=9.87),
+             write_cell(tmp_path, method="hermite_simpson_compressed", cost=417.75),
+             write_cell(tmp_path, method="hermite_simpson", cable_sign="physical", cost=347.4)]
+    runs = P.load_runs(paths)
+    f = P.finding_midpoint_controls(runs)
+    assert f.verdict == P.CONFIRMED and any("9.870 N" in e for e in f.evidence)
+    s = P.finding_cable_sign(runs)
+    assert s.verdict == P.CONFIRMED and "-16.6 %" in " ".join(s.evidence)
+
+
+# --- figures ---------------------------------------------------------------------------
+def test_fig8_script_is_deterministic(tmp_path):
+    recs = [str(write_cell(tmp_path / "runs", objective="tension", cost=416.0, J2_dense=219.0)),
+            str(write_cell(tmp_path / "runs", objective="tension_rate", cost=18.6, J1_dense=600.0,
+                           arrays=_arrays(30.0, 2.0)))]
+    script = ROOT / "workflow" / "scripts" / "paper_figure.py"
+    outs = []
+    for build in ("a", "b"):
+        out = [str(tmp_path / build / "fig8.pdf"), str(tmp_path / build / "fig8.png")]
+        proc = subprocess.run([sys.executable, str(script), "fig8", "--records", *recs, "--out", *out],
+                              cwd=ROOT, capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, proc.stderr
+        outs.append([Path(p).read_bytes() for p in out])
+    for first, second in zip(*outs):
+        assert len(first) > 1000 and first == second
+
+
+def test_fig6_in_process_is_deterministic_and_marks_failures(tmp_path):
+    recs = [write_cell(tmp_path, method=m, cost=c, success=ok) for m, c, ok in
+            (("hermite_simpson", 416.0, True), ("lgr", 417.0, False), ("bspline", 420.0, True))]
+    runs, traj = P.load_runs(recs), P.load_trajectories(recs)
+    fig = P.fig6(runs, traj)
+    labels = [t.get_text() for leg in fig.legends for t in leg.get_texts()]
+    assert any("did not succeed" in s and "LGR" in s for s in labels) and any("F_{allow}" in s for s in labels)
+    a = save_figure(fig, tmp_path / "a.png")[0].read_bytes()
+    b = save_figure(P.fig6(runs, traj), tmp_path / "b.png")[0].read_bytes()
+    assert a == b
+
+
+def test_sweep_figures_from_a_small_table(tmp_path):
+    rows = []
+    for m in ("hermite_simpson", "trapezoid"):
+        for s in ("casadi_ipopt", "scipy_slsqp"):
+            for n in (10, 20, 40):
+                capped = s == "scipy_slsqp" and n == 40
+                rows.append(dict(objective="tension", method=m, solver=s, cable_sign="paper", tolerances="tight",
+                                 N=n, success=not capped, status="not_attempted" if capped else "ok",
+                                 t_solve_s=np.nan if capped else 1e-3 * n * (2 if s == "scipy_slsqp" else 1),
+                                 defect_max=n ** -3.0 if m == "hermite_simpson" else n ** -2.0,
+                                 cost=400 + (n ** -4.0 if m == "hermite_simpson" else n ** -2.0)))
+    runs = pd.DataFrame(rows)
+    fig, conv = P.fig_convergence(runs)
+    hs = conv[conv["method"] == "hermite_simpson"]
+    assert P.loglog_slope(hs["N"], hs["defect_max"]) == pytest.approx(-3.0)
+    assert math.isnan(hs.set_index("N").loc[40, "cost_err"])  # the finest N is the reference
+    for name, f in (("conv", fig), ("timing", P.fig_timing(runs)), ("profile", P.fig_profile(runs))):
+        assert save_figure(f, tmp_path / f"{name}.png")[0].stat().st_size > 1000
+
+
+def test_performance_profile_counts_failures_as_unsolved():
+    runs = pd.DataFrame([
+        dict(p=1, s="a", t_solve_s=1.0, success=True), dict(p=1, s="b", t_solve_s=2.0, success=True),
+        dict(p=2, s="a", t_solve_s=3.0, success=False), dict(p=2, s="b", t_solve_s=4.0, success=True),
+    ])
+    ratios, prof = P.performance_profile(runs, "s", ["p"])
+    assert ratios.loc[1, "a"] == 1.0 and ratios.loc[1, "b"] == 2.0
+    assert math.isinf(ratios.loc[2, "a"]) and ratios.loc[2, "b"] == 1.0
+    a = prof[prof["competitor"] == "a"].set_index("tau")["rho"]
+    b = prof[prof["competitor"] == "b"].set_index("tau")["rho"]
+    assert a.max() == 0.5 and b.loc[1.0] == 0.5 and b.loc[2.0] == 1.0
+
+
+def test_tex_escape():
+    assert P.tex_escape("a_b 5 % `x_y` Δcost ≤") == r"a\_b 5 \% \texttt{x\_y} $\Delta$cost $\le$"
