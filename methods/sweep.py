@@ -44,11 +44,11 @@ def check_config(config: Mapping[str, Any]) -> None:
         if isinstance(val, bool) or not isinstance(val, (int, float)) or val <= 0:
             raise ConfigError(f"config '{key}' must be a positive number; got {val!r}")
     caps = config.get("node_caps", {}) or {}
-    for solver, cap in caps.items():
-        if solver not in SOLVERS:
-            raise ConfigError(f"config 'node_caps.{solver}': unknown solver; allowed: {_allowed(SOLVERS)}")
+    for name, cap in caps.items():
+        if name not in SOLVERS and name not in METHODS:
+            raise ConfigError(f"config 'node_caps.{name}': unknown solver or method; allowed: {_allowed([*SOLVERS, *METHODS])}")
         if isinstance(cap, bool) or not isinstance(cap, int) or cap < 2:
-            raise ConfigError(f"config 'node_caps.{solver}' must be an integer >= 2; got {cap!r}")
+            raise ConfigError(f"config 'node_caps.{name}' must be an integer >= 2; got {cap!r}")
     sweeps = config.get("sweeps")
     if not isinstance(sweeps, Mapping) or not sweeps:
         raise ConfigError("config 'sweeps' must be a non-empty mapping of sweep name to axes")
@@ -76,6 +76,13 @@ def check_config(config: Mapping[str, Any]) -> None:
                 raise ConfigError(f"config 'sweeps.{name}.nodes' has N = {small[0]}, below method '{m}''s minimum of {lo}")
     # parameter overrides (bounds, inertia, ...): validated by the parameter object itself
     load_params(overrides=config.get("params") or {})
+
+
+def node_cap(config: Mapping[str, Any], method: str, solver: str) -> int:
+    """The largest N a cell may solve: the smaller of its solver's and its method's caps.
+    Cells above it are recorded as not_attempted."""
+    caps = config.get("node_caps", {}) or {}
+    return min(caps.get(solver, 10**9), caps.get(method, 10**9))
 
 
 def cells(config: Mapping[str, Any]) -> list[dict]:

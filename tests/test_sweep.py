@@ -60,3 +60,14 @@ def test_snakemake_rejects_bad_config_before_any_job(tmp_path):
     assert proc.returncode != 0
     assert "sweeps.ci.methods" in proc.stderr + proc.stdout and "rk4" in proc.stderr + proc.stdout
     assert not (tmp_path / "results").exists()
+
+
+def test_node_cap_takes_the_smaller_of_solver_and_method():
+    from methods.sweep import node_cap
+
+    cfg = {"node_caps": {"scipy_slsqp": 20, "lgr": 160}}
+    assert node_cap(cfg, "lgr", "casadi_ipopt") == 160
+    assert node_cap(cfg, "lgr", "scipy_slsqp") == 20
+    assert node_cap(cfg, "trapezoid", "pyomo_ipopt") > 10**6
+    with pytest.raises(ConfigError, match="unknown solver or method"):
+        check_config(_bad(lambda c: c["node_caps"].update(rk4=10)))

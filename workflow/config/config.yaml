@@ -13,6 +13,10 @@ node_caps:
   casadi_ipopt: 320
   pyomo_ipopt: 320
   scipy_slsqp: 20
+  # Single-segment LGR has a dense differentiation matrix: at N = 320 one casadi_ipopt
+  # solve exceeded the 900 s cell limit, so the method is capped at 160 (use `segments`
+  # for h-meshes at large N). A cap may name a solver or a method; the smaller applies.
+  lgr: 160
 sweeps:
   main:                   # method x N x solver x objective, the paper's sign and tight tolerances
     methods: [trapezoid, hermite_simpson, hermite_simpson_compressed, lgr, bspline]

@@ -9,7 +9,7 @@ from snakemake.utils import validate
 import methods
 from methods.backends import SOLVERS
 from methods.config import ConfigError
-from methods.sweep import CELL_PATH, cells
+from methods.sweep import CELL_PATH, cells, node_cap
 from methods.transcriptions import METHODS
 
 # Validate before any job starts: first against the registries (clear, named messages),

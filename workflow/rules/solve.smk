@@ -19,7 +19,7 @@ rule solve:
         runtime=config["resources"]["solve"]["runtime"],
         mem_mb=config["resources"]["solve"]["mem_mb"],
     params:
-        cap=lambda wc: config["node_caps"].get(wc.solver, 10**9),
+        cap=lambda wc: node_cap(config, wc.method, wc.solver),
         repeats=config["repeats"],
         timeout=config["timeout_s"],
         py=PY,

@@ -18,6 +18,7 @@ properties:
     type: object
     description: "overrides of methods/data/cdpr.yaml (validated by methods.config)"
   node_caps:
+    description: "largest N per solver or per method (the smaller applies); above it: not_attempted"
     type: object
     additionalProperties: {type: integer, minimum: 2}
   sweeps:
