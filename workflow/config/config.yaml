@@ -8,11 +8,13 @@ timeout_s: 900            # per-cell wall-clock limit; beyond it the record says
 # Per-solver node caps: a cell above its cap is recorded as not_attempted, not dropped.
 # SLSQP is dense (O(n^3) per iteration in the number of variables), so it is capped low:
 # measured on this 2-core machine, Hermite-Simpson/tension at N = 40 (556 variables) took
-# 1448 SLSQP iterations and ~600 s per solve, against ~1 s at N = 10.
+# 1448 SLSQP iterations and ~600 s per solve; at N = 20 (276 variables) 614 iterations and
+# 27 s per solve (x 6 with the warm-up), against ~1 s at N = 10. At 20 the SLSQP cells
+# alone would take ~15 min of the full run, so the sweep stops SLSQP at the paper's N = 10.
 node_caps:
   casadi_ipopt: 320
   pyomo_ipopt: 320
-  scipy_slsqp: 20
+  scipy_slsqp: 10
   # Single-segment LGR has a dense differentiation matrix: at N = 320 one casadi_ipopt
   # solve exceeded the 900 s cell limit, so the method is capped at 160 (use `segments`
   # for h-meshes at large N). A cap may name a solver or a method; the smaller applies.
