@@ -662,7 +662,10 @@ def _ms(t) -> str:
 def _status_text(r) -> str:
     if r is None:
         return "missing"
-    return "succeeded" if _ok(r) else f"did not succeed ({r['status']})"
+    if _ok(r):
+        return "succeeded"
+    viol = _f(r.get("max_violation", math.nan))
+    return f"did not succeed ({r['status']}" + (f"; max violation {viol:.2g})" if math.isfinite(viol) else ")")
 
 
 def finding_hs_fastest(runs: pd.DataFrame, objective: str = "tension", rivals: Sequence[str] = ("lgr", "bspline"),
@@ -690,8 +693,8 @@ def finding_hs_fastest(runs: pd.DataFrame, objective: str = "tension", rivals: S
         won = _ok(hs) and t_hs < times[fastest]
         yes += won
         parts = ", ".join(f"{method_label(m)} {_ms(t)}" for m, t in times.items())
-        rel = (f"fastest, {times[fastest] / t_hs:.2g}× quicker than {method_label(fastest)}" if won else
-               (f"{t_hs / times[fastest]:.2g}× slower than {method_label(fastest)}" if _ok(hs)
+        rel = (f"fastest, {times[fastest] / t_hs:.3g}× quicker than {method_label(fastest)}" if won else
+               (f"{t_hs / times[fastest]:.3g}× slower than {method_label(fastest)}" if _ok(hs)
                 else f"HS {_status_text(hs)}"))
         if _ok(hs):  # do the min-max ranges of the repeats overlap? then the order is within the noise
             r_best = others[fastest]
@@ -875,7 +878,7 @@ def finding_j2_degenerate_physical(runs: pd.DataFrame, trajectories: Mapping[tup
     A successful run counts as collapsed when its J2 is below ``tiny`` or below ``rel`` x the
     paper-sign J2 of the same method, solver and tolerances, and each tension varies by less
     than ``flat`` N over the horizon."""
-    ev, yes, total, levels = [], 0, 0, []
+    ev, yes, total, levels, refs = [], 0, 0, [], []
     src = "problem.md, finding 3"
     claim = ("Under the physical cable sign J2 is degenerate: it falls to about 0 with constant tensions whose "
              "levels depend on the solver's path; under the paper's sign it does not collapse.")
@@ -902,6 +905,8 @@ def finding_j2_degenerate_physical(runs: pd.DataFrame, trajectories: Mapping[tup
                     yes += ok
                     if ok:
                         levels.append(st["lo"])
+                    if math.isfinite(ref):
+                        refs.append(ref)
             ev.append(line + ".")
     if levels:
         lv = np.array(levels)
@@ -912,8 +917,9 @@ def finding_j2_degenerate_physical(runs: pd.DataFrame, trajectories: Mapping[tup
     verdict = _verdict(yes, total)
     crit = (f"J2 below {tiny:g} or below {100 * rel:g} % of the same run's paper-sign J2, with every tension constant "
             f"to within {flat:g} N")
-    summary = {CONFIRMED: f"Confirmed: every successful physical-sign J2 run collapses ({crit}), while the paper "
-                          "sign keeps J2 near 19.",
+    keep = (f", while the paper sign keeps J2 at {min(refs):.3g} to {max(refs):.3g} for the same runs" if refs
+            else "")
+    summary = {CONFIRMED: f"Confirmed: every successful physical-sign J2 run collapses ({crit}){keep}.",
                PARTLY: f"Partly confirmed: {yes} of {total} successful physical-sign J2 runs collapse ({crit}).",
                NOT_CONFIRMED: f"Not confirmed: no physical-sign J2 run collapses ({crit}).",
                NO_DATA: "No physical-sign J2 records with trajectories."}[verdict]

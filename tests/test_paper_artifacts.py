@@ -175,11 +175,14 @@ def _speed_fixture(root, t_hs):
 
 def test_findings_hs_slower_is_not_confirmed(tmp_path, paper_values):
     runs = P.load_runs(_speed_fixture(tmp_path, t_hs=0.07))
-    f = P.finding_hs_fastest(runs)
+    f = P.finding_hs_fastest(runs, paper=paper_values)
     assert f.verdict == P.NOT_CONFIRMED and "Not confirmed" in f.summary
+    assert "Hermite-Simpson 0.86 s" in f.claim and "10.31 s" in f.claim  # the paper's numbers come from its csv
     assert any("3.5× slower than LGR" in e for e in f.evidence)
     md = P.findings_markdown(P.all_findings(runs, P.load_trajectories([]), paper_values), runs)
-    assert "**not confirmed**" in md
+    assert "| 1 | Hermite-Simpson is the fastest" in md and "**not confirmed**" in md
+    # every finding copes with missing cells and a missing paper table
+    assert all(x.verdict in (P.CONFIRMED, P.PARTLY, P.NOT_CONFIRMED, P.NO_DATA) for x in P.all_findings(runs, {}))
 
 
 def test_findings_hs_faster_is_confirmed_and_partial_counts(tmp_path):
