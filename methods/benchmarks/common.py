@@ -1,0 +1,245 @@
+"""What every benchmark shares: clocks, repeated-solve timing, child processes, provenance.
+
+Timing rules (metrics.md, performance-notes.md):
+
+- build and solve are timed apart; Python start-up and imports never (a child starts its
+  clocks after its imports);
+- a solve time is the median of repeated solves of the *same* prepared NLP from the same
+  initial guess, after one warm-up solve; min, max and the count are kept beside it;
+- every time is taken twice, as wall time (``time.perf_counter``) and as this process's
+  CPU time (``time.process_time``). On a quiet machine with one thread they agree; on a
+  shared, oversubscribed machine the wall time grows with the load and the CPU time much
+  less, so the CPU time is the better-behaved number to compare while the machine is busy.
+  The load average at the start and the end of each benchmark is recorded with it.
+
+Repeats at large N: a solve there can take many seconds, so ``time_solves`` runs at most
+``repeats`` timed solves and no more than fit in ``budget_s`` (at least one), and when the
+warm-up itself takes longer than ``single_solve_above_s`` it is the one measurement
+(``n_timed = 1``, ``warmup = False``); the first solve's time (``t_first_s``) is always
+recorded, so the cost of that shortcut is visible in the table (it is below the noise at
+those sizes: the one-off costs of a first solve are allocations of well under 1 s).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping
+
+#: threads pinned to 1 for every timing run (metrics.md)
+PINNED_THREADS = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+#: prefix of the one line of a child's stdout that carries its result
+RESULT_MARK = "@@methods.benchmarks.result@@ "
+
+
+# --- clocks ------------------------------------------------------------------------------
+def timed(fn: Callable[[], Any]) -> tuple[Any, float, float]:
+    """(fn(), wall seconds, CPU seconds of this process)."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.perf_counter() - w0, time.process_time() - c0
+
+
+def peak_rss_mb() -> float:
+    """This process's peak resident set size so far, MB: ``VmHWM`` of /proc/self/status.
+
+    Not ``ru_maxrss``: on Linux that survives ``execve`` and starts at the parent's RSS at
+    fork time (the child's copy of the parent's page tables counts as resident), so for a
+    child of a 100 MB parent it never reads below 100 MB. ``VmHWM`` is the high-water mark
+    of the process's own address space, which ``execve`` replaces. ``ru_maxrss`` is the
+    fallback where /proc is missing (and is recorded beside it as ``ru_maxrss_mb``).
+    """
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0  # kB
+    except OSError:  # pragma: no cover - not Linux
+        pass
+    return ru_maxrss_mb()
+
+
+def ru_maxrss_mb() -> float:
+    """``getrusage(RUSAGE_SELF).ru_maxrss`` in MB (KiB on Linux, bytes on macOS)."""
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return rss / (1024.0 * 1024.0) if sys.platform == "darwin" else rss / 1024.0
+
+
+def _median(values):
+    vals = [v for v in values if v is not None]
+    return statistics.median(vals) if vals else None
+
+
+def time_solves(solve: Callable[[], Any], repeats: int = 5, budget_s: float = math.inf,
+                single_solve_above_s: float | None = None, own_time: Callable[[Any], float | None] | None = None,
+                warmup: bool = True) -> dict:
+    """Warm-up solve, then up to ``repeats`` timed solves within ``budget_s``; medians.
+
+    ``own_time(result)`` extracts the solver's own reported time (e.g. IPOPT's), if any.
+    ``warmup=False``: the caller has already solved once (e.g. rockit's first solve, which
+    creates its solver), so there is no warm-up here and ``t_first_s`` is the first timed solve.
+    Returns wall/CPU medians, min/max, counts, the first solve's time, and the last result
+    (key ``result``, not serialisable; pop it before writing).
+    """
+    own_time = own_time or (lambda r: getattr(r, "solver_time_s", None))
+    walls, cpus, owns = [], [], []
+    last, w0, single = None, None, False
+    if warmup:
+        last, w0, c0 = timed(solve)
+        single = single_solve_above_s is not None and w0 > single_solve_above_s
+        if single:  # the warm-up is the one measurement
+            walls, cpus, owns = [w0], [c0], [own_time(last)]
+    if not single:
+        # how many fit in the budget, judged by the warm-up (or, without one, as they run)
+        n = int(repeats) if w0 is None or not math.isfinite(budget_s) else int(budget_s // max(w0, 1e-9))
+        n = max(1, min(int(repeats), n))
+        while len(walls) < n:
+            last, w, c = timed(solve)
+            walls.append(w)
+            cpus.append(c)
+            owns.append(own_time(last))
+            if w0 is None and sum(walls) > budget_s:
+                break
+    return {
+        "t_solve_s": statistics.median(walls), "t_solve_min_s": min(walls), "t_solve_max_s": max(walls),
+        "t_solve_cpu_s": statistics.median(cpus), "t_solver_own_s": _median(owns),
+        "t_first_s": w0 if w0 is not None else walls[0], "n_timed": len(walls), "warmup": bool(warmup and not single),
+        "t_solve_all_s": walls, "result": last,
+    }
+
+
+# --- provenance --------------------------------------------------------------------------
+def load_average() -> tuple[float, float, float] | None:
+    try:
+        return os.getloadavg()
+    except OSError:  # pragma: no cover
+        return None
+
+
+def machine(extra_versions: Iterable[str] = ("rockit-meco",)) -> dict:
+    """CPU model, versions, threads, git state and load: ``methods.provenance`` plus peers."""
+    import importlib.metadata as md
+
+    from ..provenance import provenance
+
+    prov = provenance(None)
+    for dist in extra_versions:
+        try:
+            prov["versions"][dist] = md.version(dist)
+        except md.PackageNotFoundError:
+            prov["versions"][dist] = None
+    prov["threads_child"] = dict(PINNED_THREADS)
+    prov["load_average"] = load_average()
+    return prov
+
+
+def provenance_columns(prov: Mapping) -> dict:
+    """The provenance as flat table columns (``prov_*``)."""
+    v = prov.get("versions", {})
+    load = prov.get("load_average") or (None, None, None)
+    return {
+        "prov_cpu_model": prov.get("cpu_model"), "prov_cpu_count": prov.get("cpu_count"),
+        "prov_git_commit": prov.get("git_commit"), "prov_git_dirty": prov.get("git_dirty"),
+        "prov_python": prov.get("python"), "prov_casadi": v.get("casadi"), "prov_ipopt_casadi": v.get("ipopt_casadi"),
+        "prov_pyomo": v.get("pyomo"), "prov_cyipopt": v.get("cyipopt"), "prov_ipopt_cyipopt": v.get("ipopt_cyipopt"),
+        "prov_numpy": v.get("numpy"), "prov_scipy": v.get("scipy"), "prov_rockit": v.get("rockit-meco"),
+        "prov_threads": ",".join(f"{k}={val}" for k, val in sorted(PINNED_THREADS.items())),
+        "prov_load_1min": load[0], "prov_date_utc": prov.get("date_utc"),
+    }
+
+
+# --- child processes ----------------------------------------------------------------------
+def child_env() -> dict:
+    env = dict(os.environ)
+    env.update(PINNED_THREADS)
+    env.setdefault("MPLBACKEND", "Agg")
+    return env
+
+
+def run_child(task: Mapping, timeout_s: float | None = None) -> dict:
+    """Run one task in a fresh ``python -m methods.benchmarks.child``; its result dict.
+
+    A timeout or a crash is a result too (``status`` ``timeout`` / ``error``), never an
+    exception. ``wall_child_s`` is the child's whole life (start-up and imports included).
+    """
+    cmd = [sys.executable, "-m", "methods.benchmarks.child"]
+    t0 = time.perf_counter()
+    try:
+        proc = subprocess.run(cmd, input=json.dumps(dict(task)), capture_output=True, text=True,
+                              timeout=timeout_s, env=child_env())
+    except subprocess.TimeoutExpired:
+        return {"status": "timeout", "success": False, "error": f"exceeded {timeout_s:g} s",
+                "wall_child_s": time.perf_counter() - t0}
+    wall = time.perf_counter() - t0
+    for line in reversed(proc.stdout.splitlines()):
+        if line.startswith(RESULT_MARK):
+            out = json.loads(line[len(RESULT_MARK):])
+            out["wall_child_s"] = wall
+            return out
+    tail = (proc.stderr.strip().splitlines() or [""])[-1]
+    return {"status": "error", "success": False, "wall_child_s": wall,
+            "error": f"child exited with code {proc.returncode} without a result: {tail}"}
+
+
+def jsonable(obj):
+    """Plain JSON types (NaN/inf -> None)."""
+    import numpy as np
+
+    if isinstance(obj, Mapping):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        return float(obj) if math.isfinite(float(obj)) else None
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (np.bool_,)):
+        return bool(obj)
+    return obj
+
+
+# --- analysis ----------------------------------------------------------------------------
+def loglog_slope(n, t) -> float:
+    """Least-squares slope of log t against log n (NaN with fewer than two usable points)."""
+    import numpy as np
+
+    n, t = np.asarray(n, float), np.asarray(t, float)
+    ok = np.isfinite(n) & np.isfinite(t) & (n > 0) & (t > 0)
+    if ok.sum() < 2:
+        return math.nan
+    return float(np.polyfit(np.log(n[ok]), np.log(t[ok]), 1)[0])
+
+
+def write_table(rows: list[dict], path: str | Path) -> Path:
+    """rows -> CSV (atomically: a temporary file, then rename)."""
+    import pandas as pd
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    pd.DataFrame(rows).to_csv(tmp, index=False)
+    os.replace(tmp, path)
+    return path
+
+
+def merge_config(defaults: Mapping, given: Mapping | None, name: str) -> dict:
+    """``defaults`` updated by ``given``; an unknown key is an error naming the allowed keys."""
+    given = dict(given or {})
+    unknown = sorted(set(given) - set(defaults))
+    if unknown:
+        raise ValueError(f"unknown {name} option '{unknown[0]}'; allowed: {', '.join(sorted(defaults))}")
+    out = {**defaults, **given}
+    return out
+
+
+def log(msg: str, stream=None) -> None:
+    print(msg, file=stream or sys.stderr, flush=True)

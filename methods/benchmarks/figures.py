@@ -1,0 +1,117 @@
+"""Figures of the benchmark tables (they read the CSV tables only; no solver is imported).
+
+- ``scaling_figure(table, slopes)``: (a) median solve wall time, (b) build time and
+  (c) peak RSS against N, log-log, one colour per method (and LGR variant), one line style
+  per back end, with slope-1 and slope-3 guides; the fitted slopes are in the legend.
+- ``peers_figure(table)``: build time, solve time and cost error against the converged
+  reference, per tool/route, at each level N.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..plotting import new_figure, style
+
+METHOD_COLORS = {
+    "trapezoid": "#1f77b4", "hermite_simpson": "#d62728", "hermite_simpson_compressed": "#ff7f0e",
+    "lgr/single": "#2ca02c", "lgr/seg10": "#17becf", "bspline": "#9467bd",
+}
+SOLVER_STYLES = {"casadi_ipopt": "-", "pyomo_ipopt": "--", "scipy_slsqp": ":"}
+SOLVER_MARKERS = {"casadi_ipopt": "o", "pyomo_ipopt": "s", "scipy_slsqp": "^"}
+
+
+def _series_name(method, variant) -> str:
+    return f"{method}/{variant}" if isinstance(variant, str) and variant else str(method)
+
+
+def _ok(table):
+    return table[table["success"].astype(str).str.lower() == "true"]
+
+
+def scaling_figure(table, slopes=None, title_note: str = ""):
+    df = _ok(table).copy()
+    df["series"] = [_series_name(m, v) for m, v in zip(df["method"], df["variant"].fillna(""))]
+    slope_of = {}
+    if slopes is not None:
+        for _, r in slopes.iterrows():
+            slope_of[(_series_name(r["method"], r["variant"] if isinstance(r["variant"], str) else ""), r["solver"])] = r
+    with style():
+        fig = new_figure(figsize=(11.0, 6.0))
+        axes = fig.subplots(1, 3)
+        panels = [("t_solve_s", "(a) median solve time (wall)", "s"), ("t_build_s", "(b) build time (wall)", "s"),
+                  ("rss_peak_mb", "(c) peak RSS of the cell's process", "MB")]
+        for ax, (col, title, unit) in zip(axes, panels):
+            for (series, solver), g in df.groupby(["series", "solver"], sort=False):
+                g = g.sort_values("N")
+                label = None
+                if ax is axes[0]:
+                    s = slope_of.get((series, solver))
+                    label = f"{series} / {solver}" + (f" ({s['slope_top_t_solve_s']:.2f})" if s is not None else "")
+                ax.plot(g["N"], g[col], color=METHOD_COLORS.get(series, "k"), linestyle=SOLVER_STYLES.get(solver, "-"),
+                        marker=SOLVER_MARKERS.get(solver, "."), markersize=3, linewidth=1.0, label=label)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel("N (nodes)")
+            ax.set_ylabel(unit)
+            ax.set_title(title, loc="left")
+        if len(df):
+            n = np.array([df["N"].min(), df["N"].max()], float)
+            t0 = df[df["N"] == df["N"].min()]["t_solve_s"].median()
+            for p, ls in ((1, (0, (1, 2))), (3, (0, (4, 2)))):
+                axes[0].plot(n, t0 * (n / n[0]) ** p, color="0.5", linestyle=ls, linewidth=0.8, label=f"slope {p}")
+            axes[0].set_ylim(bottom=max(df["t_solve_s"].min() / 3, 1e-4), top=df["t_solve_s"].max() * 3)
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", fontsize=6.5, frameon=False, ncol=4,
+                   title="method / back end (fitted log-log slope of the solve time over the top N)", title_fontsize=7)
+        fig.suptitle("Scaling with N: CDPR, J1, tight tolerances, one fresh process per cell, threads pinned to 1"
+                     + (f"\n{title_note}" if title_note else ""), fontsize=8)
+    return fig
+
+
+def peers_figure(table, title_note: str = ""):
+    df = table[(table["tool"] != "reference")].copy()
+    df["label"] = [f"{t}: {m} / {s} ({r})" for t, m, s, r in zip(df["tool"], df["method"], df["solver"], df["route"])]
+    levels = sorted(df["level_N"].unique())
+    labels = list(dict.fromkeys(df["label"]))
+    y = np.arange(len(labels))
+    with style():
+        fig = new_figure(figsize=(11.0, 1.0 + 0.32 * len(labels) * 1.2))
+        axes = fig.subplots(1, 3, sharey=True)
+        h = 0.8 / max(len(levels), 1)
+        colors = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"]
+        for j, N in enumerate(levels):
+            g = df[df["level_N"] == N].set_index("label").reindex(labels)
+            off = (j - (len(levels) - 1) / 2) * h
+            for ax, col in zip(axes[:2], ("t_build_s", "t_solve_s")):
+                ax.barh(y + off, g[col].astype(float), height=h, color=colors[j % len(colors)], label=f"N = {N}")
+            err = np.abs(g["cost_rel_to_reference"].astype(float))
+            axes[2].barh(y + off, err, height=h, color=colors[j % len(colors)], label=f"N = {N}")
+        for ax, title in zip(axes, ("(a) build time (wall, s)", "(b) median solve time (wall, s)",
+                                    "(c) |cost / reference - 1|")):
+            ax.set_xscale("log")
+            ax.set_title(title, loc="left")
+        axes[0].set_yticks(y)
+        axes[0].set_yticklabels(labels, fontsize=6)
+        axes[0].invert_yaxis()
+        handles, labels_ = axes[2].get_legend_handles_labels()
+        fig.legend(handles, labels_, loc="outside lower center", fontsize=7, frameon=False, ncol=len(levels))
+        fig.suptitle("Peers on the same CDPR problem (same model, bounds, Eq. 3 guess, IPOPT options), one run"
+                     + (f"\n{title_note}" if title_note else ""), fontsize=8)
+    return fig
+
+
+def machine_note(table) -> str:
+    """CPU model, versions and load average from a table's ``prov_*`` columns."""
+    if table is None or not len(table):
+        return ""
+    r = table.iloc[0]
+    get = lambda k: r[k] if k in table.columns else None  # noqa: E731
+    col = "load_1min" if "load_1min" in table.columns else "prov_load_1min"
+    load = table[col].astype(float).max() if col in table.columns else None
+    return (f"{get('prov_cpu_model')}, {get('prov_cpu_count')} CPUs; CasADi {get('prov_casadi')} (IPOPT "
+            f"{get('prov_ipopt_casadi')}), Pyomo {get('prov_pyomo')} (IPOPT {get('prov_ipopt_cyipopt')}); "
+            f"load average (1 min) up to {load:.1f} during the run" if load is not None else "")
+
+
+__all__ = ["machine_note", "peers_figure", "scaling_figure"]

@@ -1,0 +1,160 @@
+# Benchmarks: speed studies that print medians, ratios and slopes (metrics.md keeps speed
+# goals out of the tests). Not part of `all`; run them by name, on a quiet machine:
+#
+#   snakemake --cores 1 scaling        # results/tables/scaling.csv (+ slopes), paper_figures/scaling.{pdf,png}
+#   snakemake --cores 1 peers          # results/tables/peers.csv, paper_figures/peers.{pdf,png}
+#   snakemake --cores 1 bench_profile  # results/tables/bench_profile.{csv,md} (the paper's case in detail)
+#
+# Options: config keys `scaling`, `peers`, `profile`, each a mapping of the DEFAULTS keys of
+# methods/benchmarks/{scaling,peers,profile}.py; without them the full study runs. E.g. a
+# quick scaling run:  --config 'scaling={nodes: [10, 20, 40], methods: [hermite_simpson]}'
+#
+# Each study rule takes every core the run was given (`threads: workflow.cores`), so nothing
+# else Snakemake schedules runs beside it, and each is a localrule (on a cluster it runs on
+# the submitting host): the ratios are measured in one run on one machine. Its own cells
+# run in fresh child processes with OMP/OpenBLAS/MKL threads pinned to 1. `benchmark:`
+# records the whole study's wall time and peak memory.
+
+BENCH_OPTIONS = {name: dict(config.get(name, None) or {}) for name in ("scaling", "peers", "profile")}
+BENCH_TABLES = f"{RES}/tables"
+# Sources whose change should re-run the studies: the benchmark package, every solve's
+# common code, and every transcription and back end (the studies cover them all).
+BENCH_SOURCES = sorted(
+    set(COMMON_SOURCES)
+    | {str(p) for p in (PKG / "benchmarks").glob("*.py")}
+    | {str(p) for p in (PKG / "transcriptions").glob("*.py")}
+    | {str(p) for p in (PKG / "backends").glob("*.py")}
+    | {str(PKG / "collocation_points.py"), str(PKG / "plotting.py")}
+)
+
+
+localrules:
+    scaling,
+    scaling_study,
+    scaling_figure,
+    peers,
+    peers_study,
+    peers_figure,
+    bench_profile,
+    bench_profile_study,
+
+
+rule scaling:
+    """The scaling study and its figure."""
+    input:
+        f"{BENCH_TABLES}/scaling.csv",
+        f"{BENCH_TABLES}/scaling_slopes.csv",
+        "paper_figures/scaling.pdf",
+        "paper_figures/scaling.png",
+
+
+rule peers:
+    """The peers benchmark and its figure."""
+    input:
+        f"{BENCH_TABLES}/peers.csv",
+        "paper_figures/peers.pdf",
+        "paper_figures/peers.png",
+
+
+rule bench_profile:
+    """The profile of the paper's case (tables only)."""
+    input:
+        f"{BENCH_TABLES}/bench_profile.csv",
+        f"{BENCH_TABLES}/bench_profile.md",
+
+
+rule scaling_study:
+    """Solve/build time and peak RSS against N = 10 ... 2560, per method and back end."""
+    input:
+        sources=BENCH_SOURCES,
+    output:
+        csv=f"{BENCH_TABLES}/scaling.csv",
+        slopes=f"{BENCH_TABLES}/scaling_slopes.csv",
+        provenance=f"{BENCH_TABLES}/scaling_provenance.json",
+    params:
+        options=BENCH_OPTIONS["scaling"],
+    threads: workflow.cores
+    conda:
+        "../envs/benchmark.yaml"
+    log:
+        f"{RES}/logs/benchmarks/scaling.log",
+    benchmark:
+        f"{RES}/logs/benchmarks/scaling.benchmark.tsv"
+    script:
+        "../scripts/bench_scaling.py"
+
+
+rule peers_study:
+    """Pyomo.DAE and rockit on the same CDPR problem, beside our NLPs, in one run."""
+    input:
+        sources=BENCH_SOURCES,
+    output:
+        csv=f"{BENCH_TABLES}/peers.csv",
+        provenance=f"{BENCH_TABLES}/peers_provenance.json",
+    params:
+        options=BENCH_OPTIONS["peers"],
+    threads: workflow.cores
+    conda:
+        "../envs/benchmark.yaml"
+    log:
+        f"{RES}/logs/benchmarks/peers.log",
+    benchmark:
+        f"{RES}/logs/benchmarks/peers.benchmark.tsv"
+    script:
+        "../scripts/bench_peers.py"
+
+
+rule bench_profile_study:
+    """The paper's case (HS, J1, N = 10) profiled; CasADi options; build at large N."""
+    input:
+        sources=BENCH_SOURCES,
+    output:
+        csv=f"{BENCH_TABLES}/bench_profile.csv",
+        report=f"{BENCH_TABLES}/bench_profile.md",
+        provenance=f"{BENCH_TABLES}/bench_profile_provenance.json",
+    params:
+        options=BENCH_OPTIONS["profile"],
+    threads: workflow.cores
+    conda:
+        "../envs/benchmark.yaml"
+    log:
+        f"{RES}/logs/benchmarks/profile.log",
+    benchmark:
+        f"{RES}/logs/benchmarks/profile.benchmark.tsv"
+    script:
+        "../scripts/bench_profile.py"
+
+
+rule scaling_figure:
+    input:
+        csv=f"{BENCH_TABLES}/scaling.csv",
+        slopes=f"{BENCH_TABLES}/scaling_slopes.csv",
+        code=[str(PKG / "benchmarks" / "figures.py"), str(PKG / "plotting.py")],
+    output:
+        pdf="paper_figures/scaling.pdf",
+        png="paper_figures/scaling.png",
+    params:
+        which="scaling",
+    conda:
+        "../envs/benchmark.yaml"
+    log:
+        "paper_figures/logs/scaling.log",
+    script:
+        "../scripts/bench_figure.py"
+
+
+rule peers_figure:
+    input:
+        csv=f"{BENCH_TABLES}/peers.csv",
+        code=[str(PKG / "benchmarks" / "figures.py"), str(PKG / "plotting.py")],
+    output:
+        pdf="paper_figures/peers.pdf",
+        png="paper_figures/peers.png",
+    params:
+        which="peers",
+    conda:
+        "../envs/benchmark.yaml"
+    log:
+        "paper_figures/logs/peers.log",
+    script:
+        "../scripts/bench_figure.py"
