@@ -118,6 +118,9 @@ def build_parser() -> argparse.ArgumentParser:
                           "(default: %(default)s)")
     run.add_argument("--repeats", type=int, default=SPEC_DEFAULTS["repeats"], metavar="R",
                      help="timed solves after one warm-up; t_solve_s is their median (default: %(default)s)")
+    run.add_argument("--repeat-budget", dest="repeat_budget", type=float, default=None, metavar="S",
+                     help="at most S seconds of timed solves, judged by the warm-up (at least one); "
+                          "the record's repeats says how many ran (default: no limit)")
     run.add_argument("--timeout", type=float, default=SPEC_DEFAULTS["timeout"], metavar="S",
                      help="wall-clock limit of build + solves + metrics, seconds; beyond it the record "
                           "says timeout (default: %(default)s)")
@@ -140,7 +143,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def spec_from_args(args: argparse.Namespace) -> dict:
     keys = ("problem", "objective", "method", "solver", "nodes", "cable_sign", "kinematics", "tolerances", "repeats",
-            "timeout", "max_nodes", "params", "T_max", "Fz_min", "Fz_max", "inertia", "segments", "degree")
+            "repeat_budget", "timeout", "max_nodes", "params", "T_max", "Fz_min", "Fz_max", "inertia", "segments", "degree")
     spec = {k: getattr(args, k) for k in keys}
     spec["options"] = dict(args.options) if args.options else None
     return spec

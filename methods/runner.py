@@ -19,7 +19,9 @@ process under a wall-clock limit (``timeout``, seconds), so that every outcome i
 
 Timing (metrics.md): ``t_build_s`` times ``backend.prepare`` (transcription, back-end model,
 derivative set-up, solver creation); then one warm-up solve and ``repeats`` timed solves of
-``prepared.solve()``, from the same initial guess; ``t_solve_s`` is their median (min and max
+``prepared.solve()``, from the same initial guess (with ``repeat_budget`` S, no more timed
+solves than fit in S seconds judged by the warm-up, at least one; the record's ``repeats`` is
+the number timed); ``t_solve_s`` is their median (min and max
 recorded, all of them in ``diagnostics``), ``t_ipopt_s`` the median of the solver's own
 reported time. The last solve is the one measured. ``success`` is recomputed the same way
 for every solver: converged AND ``nlp.violation(w, g)`` <= 1e-6.
@@ -28,6 +30,7 @@ for every solver: converged AND ``nlp.violation(w, g)`` <= 1e-6.
 from __future__ import annotations
 
 import ctypes
+import math
 import multiprocessing as mp
 import signal
 import statistics
@@ -42,6 +45,7 @@ from .metrics import compute_metrics
 from .ocp import OCP
 from .problems import OBJECTIVES, PROBLEMS, make_problem
 from .provenance import provenance
+from .timing import time_solves
 from .record import STATUS_ERROR, STATUS_NOT_ATTEMPTED, STATUS_TIMEOUT, is_success, jsonable, new_record
 from .transcriptions import METHODS, Transcription
 
@@ -56,6 +60,7 @@ SPEC_DEFAULTS: dict[str, Any] = {
     "kinematics": None,
     "tolerances": "tight",
     "repeats": 5,
+    "repeat_budget": None,  # seconds of timed solves, judged by the warm-up (None: no limit)
     "timeout": 600.0,
     "max_nodes": None,
     "params": None,
@@ -71,7 +76,8 @@ SPEC_DEFAULTS: dict[str, Any] = {
 CDPR_ONLY = ("params", "T_max", "Fz_min", "Fz_max", "inertia")
 #: spelling of a spec key on the command line, for messages
 CLI_NAMES = {"params": "--params", "T_max": "--T-max", "Fz_min": "--Fz-min", "Fz_max": "--Fz-max",
-             "inertia": "--inertia", "nodes": "--nodes", "repeats": "--repeats", "timeout": "--timeout",
+             "inertia": "--inertia", "nodes": "--nodes", "repeats": "--repeats",
+             "repeat_budget": "--repeat-budget", "timeout": "--timeout",
              "max_nodes": "--max-nodes"}
 
 
@@ -134,6 +140,9 @@ def resolve(spec: dict) -> Cell:
     v = spec["repeats"]
     if isinstance(v, bool) or not isinstance(v, int) or v < 1:
         raise ConfigError(f"--repeats must be an integer >= 1, got {v!r}")
+    b = spec["repeat_budget"]
+    if b is not None and (isinstance(b, bool) or not isinstance(b, (int, float)) or not b > 0):
+        raise ConfigError(f"--repeat-budget must be a positive number of seconds, got {b!r}")
     if spec["timeout"] is not None and not (isinstance(spec["timeout"], (int, float)) and spec["timeout"] > 0):
         raise ConfigError(f"--timeout must be a positive number of seconds, got {spec['timeout']!r}")
     cap = spec["max_nodes"]
@@ -206,19 +215,19 @@ def execute(cell: Cell, report=None) -> tuple[dict, dict | None]:
         out["n_var"], out["n_con"] = int(prepared.nlp.n_var), int(prepared.nlp.n_con)
         out["diagnostics"]["stage"] = stage = "solve"
         tell()
-        prepared.solve()  # warm-up
-        times, own = [], []
-        res = None
-        for _ in range(spec["repeats"]):
-            t0 = time.perf_counter()
-            res = prepared.solve()
-            times.append(time.perf_counter() - t0)
-            own.append(res.solver_time_s)
-        out.update(t_solve_s=statistics.median(times), t_solve_min_s=min(times), t_solve_max_s=max(times),
+        # one warm-up, then up to ``repeats`` timed solves, as many as fit in the repeat budget
+        # judged by the warm-up (at least one); ``repeats`` records how many were timed
+        budget = spec["repeat_budget"]
+        tim = time_solves(prepared.solve, spec["repeats"], math.inf if budget is None else float(budget))
+        res = tim["result"]
+        own = tim["t_solver_own_all_s"]
+        out.update(t_solve_s=tim["t_solve_s"], t_solve_min_s=tim["t_solve_min_s"], t_solve_max_s=tim["t_solve_max_s"],
                    t_ipopt_s=statistics.median(own) if all(v is not None for v in own) else None,
-                   status=str(res.status), converged=bool(res.converged), iterations=int(res.iterations),
-                   cost=float(res.cost))
-        out["diagnostics"].update(t_solve_all_s=times, t_solver_own_all_s=own, solver_extra=jsonable(res.extra))
+                   repeats=tim["n_timed"], status=str(res.status), converged=bool(res.converged),
+                   iterations=int(res.iterations), cost=float(res.cost))
+        out["diagnostics"].update(t_solve_all_s=tim["t_solve_all_s"], t_solver_own_all_s=own,
+                                  t_warmup_s=tim["t_first_s"], repeats_requested=spec["repeats"],
+                                  repeat_budget_s=budget, solver_extra=jsonable(res.extra))
         out["diagnostics"]["stage"] = stage = "check"
         out["max_violation"] = prepared.nlp.violation(res.w, res.g)
         out["success"] = is_success(res.converged, out["max_violation"])

@@ -16,7 +16,8 @@ from .config import CABLE_SIGNS, ConfigError, load_params
 from .problems import OBJECTIVES, PROBLEMS
 from .transcriptions import METHODS
 
-TOP_KEYS = {"problem", "results", "repeats", "timeout_s", "node_caps", "sweeps", "resources", "params", "paper_artifacts"}
+TOP_KEYS = {"problem", "results", "repeats", "timeout_s", "node_caps", "sweeps", "resources", "params", "paper_artifacts",
+            "repeat_budget_s"}
 SWEEP_AXES = {
     "methods": tuple(METHODS),
     "solvers": tuple(SOLVERS),
@@ -39,7 +40,7 @@ def check_config(config: Mapping[str, Any]) -> None:
         raise ConfigError(f"unknown config key '{sorted(unknown)[0]}'; allowed: {_allowed(sorted(TOP_KEYS))}")
     if config.get("problem", "cdpr") not in PROBLEMS:
         raise ConfigError(f"config 'problem' must be one of {_allowed(PROBLEMS)}; got {config.get('problem')!r}")
-    for key in ("repeats", "timeout_s"):
+    for key in ("repeats", "timeout_s", "repeat_budget_s"):
         val = config.get(key, 1)
         if isinstance(val, bool) or not isinstance(val, (int, float)) or val <= 0:
             raise ConfigError(f"config '{key}' must be a positive number; got {val!r}")

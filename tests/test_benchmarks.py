@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from methods import timing
 from methods.benchmarks import common, peers, scaling
 from methods.benchmarks.variants import (CasadiPreparedOptions, HermiteSimpsonCompressedLifted, HermiteSimpsonLifted,
                                          pyomo_nlp_named_elementary, same_nlp)
@@ -37,7 +38,7 @@ class _Solve:
 
 @pytest.fixture
 def fake_timed(monkeypatch):
-    """Make ``common.timed`` report scripted durations, so the policy is tested exactly."""
+    """Make ``methods.timing.timed`` report scripted durations, so the policy is tested exactly."""
     script = {}
 
     def timed(fn):
@@ -45,7 +46,7 @@ def fake_timed(monkeypatch):
         d = script["durations"][out - 1]
         return out, d, d / 2
 
-    monkeypatch.setattr(common, "timed", timed)
+    monkeypatch.setattr(timing, "timed", timed)
     return script
 
 

@@ -251,3 +251,26 @@ def test_run_cell_accepts_the_sweep_cell_keys():
     eps = r["parameters"]["ocp"]["epsilon"]
     assert r["cost_dense"] == pytest.approx(r["J2_dense"] + eps * r["J1_dense"], rel=1e-12)
     assert np.isfinite(arrays["x_sim_dense"]).all()
+
+
+def test_repeat_budget_limits_the_timed_solves(monkeypatch):
+    """With a budget smaller than one solve only one timed solve runs; without one, all R."""
+    calls = []
+    real = casadi_ipopt.CasadiPrepared.solve
+
+    def counted(self):
+        calls.append(1)
+        return real(self)
+
+    monkeypatch.setattr(casadi_ipopt.CasadiPrepared, "solve", counted)
+    r, _ = run_cell({**SMALL, "repeats": 4, "repeat_budget": 1e-9}, isolate=False)
+    assert r["repeats"] == 1 and len(calls) == 2  # warm-up + one timed
+    assert r["diagnostics"]["repeats_requested"] == 4 and len(r["diagnostics"]["t_solve_all_s"]) == 1
+    calls.clear()
+    r, _ = run_cell({**SMALL, "repeats": 4}, isolate=False)
+    assert r["repeats"] == 4 and len(calls) == 5
+
+
+def test_bad_repeat_budget_exits_2():
+    proc = run_cli("solve", *CDPR10, "--repeat-budget", "0")
+    assert proc.returncode == 2 and "--repeat-budget must be a positive number" in proc.stderr

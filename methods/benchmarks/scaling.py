@@ -20,8 +20,13 @@ never silently dropped):
   ``hermite_simpson`` (``caps``). One SLSQP solve of Hermite-Simpson takes ~10 s CPU at N = 20
   and minutes at N = 40 (n_var = 556); N = 80 (n_var = 1116) would take most of an hour.
 - single-segment ``lgr`` has a dense N x N differentiation matrix: each defect row involves
-  all N nodes, so the NLP has O(N^2) expressions and Jacobian entries; it is capped at
-  ``method_caps['lgr']`` (variant ``single``).
+  all N nodes, so the NLP has O(N^2) expressions and Jacobian entries, and CasADi's
+  derivative generation and MUMPS grow faster still (measured solve slope ~3, build ~2.9).
+  Capped at ``method_caps['lgr']`` = 160 (variant ``single``): at N = 320 one cell took
+  303 s to build and 68 s to solve through casadi_ipopt (Pyomo: 9 s and 39 s), against
+  7 s and 1 s for Hermite-Simpson.
+- ``bspline`` through ``pyomo_ipopt`` is capped at N = 640: 75 IPOPT iterations and 49 s
+  there, and no result within the 600 s cell limit at N = 1280.
 - segmented ``lgr`` (variant ``seg10``): S segments of ``lgr_points_per_segment`` = 10
   collocation points, i.e. N = 10 S + 1 (N = 11, 21, ..., 2561: N - 1 must be a multiple
   of the points per segment, and 19, 79 and 1279 are prime, so the nominal N cannot be
@@ -63,9 +68,9 @@ DEFAULTS: dict = {
     "solvers": ["casadi_ipopt", "pyomo_ipopt", "scipy_slsqp"],
     "objective": "tension",
     "tolerances": "tight",
-    # per solver: N above it is not attempted; an int, or {method: int, "default": int}
-    "caps": {"scipy_slsqp": {"default": 20, "hermite_simpson": 40}},
-    "method_caps": {"lgr": 320},  # single-segment LGR (dense differentiation matrix)
+    # per solver: nominal N above it is not attempted; an int, or {method: int, "default": int}
+    "caps": {"scipy_slsqp": {"default": 20, "hermite_simpson": 40}, "pyomo_ipopt": {"bspline": 640}},
+    "method_caps": {"lgr": 160},  # single-segment LGR (dense differentiation matrix)
     "lgr_points_per_segment": 10,  # the segmented LGR series, N = 10 S + 1
     "lgr_variants": ["single", "seg10"],
     "repeats": 5,  # timed solves after one warm-up (at most)
@@ -88,7 +93,8 @@ COLUMNS = (
     "n_var", "n_con", "iterations", "cost", "max_violation",
     "t_build_s", "t_build_cpu_s", "t_solve_s", "t_solve_min_s", "t_solve_max_s", "t_solve_cpu_s",
     "t_solver_own_s", "t_first_s", "n_timed", "warmup", "t_per_iter_s", "t_per_iter_cpu_s",
-    "t_callbacks_s", "t_ipopt_internal_s", "rss_start_mb", "rss_build_mb", "rss_peak_mb", "ru_maxrss_mb", "wall_child_s", "load_1min",
+    "t_callbacks_s", "t_ipopt_internal_s", "rss_start_mb", "rss_build_mb", "rss_peak_mb", "ru_maxrss_mb",
+    "wall_child_s", "load_1min",
 )
 
 
@@ -129,11 +135,13 @@ def solver_cap(opts: Mapping, solver: str, method: str) -> int | None:
 
 
 def _cap_note(cell: Mapping, opts: Mapping) -> str | None:
+    n = cell.get("N_nominal", cell["N"])  # segmented LGR's N = 10 S + 1 counts as 10 S
     cap = solver_cap(opts, cell["solver"], cell["method"])
-    if cap is not None and cell["N"] > cap:
-        return f"N = {cell['N']} above the {cell['solver']} cap {cap} for {cell['method']} (dense solver)"
+    if cap is not None and n > cap:
+        why = "dense solver" if cell["solver"] == "scipy_slsqp" else "measured: > 600 s at the next N"
+        return f"N = {cell['N']} above the {cell['solver']} cap {cap} for {cell['method']} ({why})"
     mcap = opts["method_caps"].get(cell["method"])
-    if mcap is not None and cell["method"] == "lgr" and cell["variant"] == "single" and cell["N"] > mcap:
+    if mcap is not None and cell["method"] == "lgr" and cell["variant"] == "single" and n > mcap:
         return f"N = {cell['N']} above the single-segment LGR cap {mcap} (dense differentiation matrix, O(N^2) NLP)"
     return None
 
@@ -177,6 +185,7 @@ def measure_cell(task: Mapping) -> dict:
     tim = time_solves(prepared.solve, task["repeats"], task["budget_s"], task["single_solve_above_s"])
     res = tim.pop("result")
     tim.pop("t_solve_all_s")
+    tim.pop("t_solver_own_all_s")
     from ..record import is_success
 
     viol = prepared.nlp.violation(res.w, res.g)
@@ -282,7 +291,8 @@ def slope_target_report(slopes) -> list[str]:
         else:
             verdict = ""
         lines.append(f"{label:45s} N {r['top_N_min']}-{r['top_N_max']}: solve slope {s:5.2f} "
-                     f"(cpu {r['slope_top_t_solve_cpu_s']:5.2f}, per-iteration cpu {r['slope_top_t_per_iter_cpu_s']:5.2f}), "
+                     f"(cpu {r['slope_top_t_solve_cpu_s']:5.2f}, "
+                     f"per-iteration cpu {r['slope_top_t_per_iter_cpu_s']:5.2f}), "
                      f"build {r['slope_top_t_build_s']:5.2f}, rss {r['slope_top_rss_above_start_mb']:5.2f}  {verdict}")
     return lines
 

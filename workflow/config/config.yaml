@@ -4,6 +4,11 @@
 problem: cdpr
 results: results          # where run records and tables go (relative to the repo root)
 repeats: 5                # R: timed solves after one warm-up, median reported (metrics.md)
+# ... but no more timed solves than fit in this many seconds, judged by the warm-up (at least
+# one; the record's `repeats` says how many ran). Every N = 10 cell gets all 5; at N = 320 a
+# B-spline solve takes ~13 s (casadi) and ~23 s (pyomo), and 5 repeats of those alone would
+# be ~10 min of the full run.
+repeat_budget_s: 5
 timeout_s: 900            # per-cell wall-clock limit; beyond it the record says "timeout"
 # Per-solver node caps: a cell above its cap is recorded as not_attempted, not dropped.
 # SLSQP is dense (O(n^3) per iteration in the number of variables), so it is capped low:

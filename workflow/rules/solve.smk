@@ -21,6 +21,7 @@ rule solve:
     params:
         cap=lambda wc: node_cap(config, wc.method, wc.solver),
         repeats=config["repeats"],
+        budget=(f" --repeat-budget {config['repeat_budget_s']}" if config.get("repeat_budget_s") else ""),
         timeout=config["timeout_s"],
         py=PY,
     shell:
@@ -28,5 +29,5 @@ rule solve:
         " --problem {wildcards.problem} --objective {wildcards.objective}"
         " --method {wildcards.method} --solver {wildcards.solver} --nodes {wildcards.N}"
         " --cable-sign {wildcards.cable_sign} --tolerances {wildcards.tolerances}"
-        " --max-nodes {params.cap} --repeats {params.repeats} --timeout {params.timeout}"
+        " --max-nodes {params.cap} --repeats {params.repeats}{params.budget} --timeout {params.timeout}"
         " --out {output.record} > {log} 2>&1"

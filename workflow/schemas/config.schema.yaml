@@ -10,6 +10,7 @@ properties:
   problem: {type: string}
   results: {type: string, description: "output directory for run records and tables"}
   repeats: {type: integer, minimum: 1, description: "timed solves after one warm-up"}
+  repeat_budget_s: {type: number, exclusiveMinimum: 0, description: "at most this many seconds of timed solves per cell, judged by the warm-up (at least one)"}
   timeout_s: {type: number, exclusiveMinimum: 0, description: "per-cell wall-clock limit (s)"}
   paper_artifacts:
     type: boolean

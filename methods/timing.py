@@ -1,0 +1,67 @@
+"""Clocks and repeated-solve timing, shared by the sweep's runner and the benchmarks.
+
+A solve time is the median of repeated solves of the same prepared NLP from the same initial
+guess, after one warm-up solve (metrics.md); min, max and the count are kept beside it. Every
+time is taken as wall time (``time.perf_counter``) and as this process's CPU time
+(``time.process_time``).
+
+At large N one solve can take many seconds, so ``time_solves`` runs at most ``repeats``
+timed solves and no more than fit in ``budget_s`` judged by the warm-up (at least one).
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+from typing import Any, Callable
+
+
+def timed(fn: Callable[[], Any]) -> tuple[Any, float, float]:
+    """(fn(), wall seconds, CPU seconds of this process)."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.perf_counter() - w0, time.process_time() - c0
+
+
+def _median(values):
+    vals = [v for v in values if v is not None]
+    return statistics.median(vals) if vals else None
+
+
+def time_solves(solve: Callable[[], Any], repeats: int = 5, budget_s: float = math.inf,
+                single_solve_above_s: float | None = None, own_time: Callable[[Any], float | None] | None = None,
+                warmup: bool = True) -> dict:
+    """Warm-up solve, then up to ``repeats`` timed solves within ``budget_s``; medians.
+
+    ``own_time(result)`` extracts the solver's own reported time (e.g. IPOPT's), if any.
+    ``warmup=False``: the caller has already solved once (e.g. rockit's first solve, which
+    creates its solver), so there is no warm-up here and ``t_first_s`` is the first timed solve.
+    Returns wall/CPU medians, min/max, counts, the first solve's time, and the last result
+    (key ``result``, not serialisable; pop it before writing).
+    """
+    own_time = own_time or (lambda r: getattr(r, "solver_time_s", None))
+    walls, cpus, owns = [], [], []
+    last, w0, single = None, None, False
+    if warmup:
+        last, w0, c0 = timed(solve)
+        single = single_solve_above_s is not None and w0 > single_solve_above_s
+        if single:  # the warm-up is the one measurement
+            walls, cpus, owns = [w0], [c0], [own_time(last)]
+    if not single:
+        # how many fit in the budget, judged by the warm-up (or, without one, as they run)
+        n = int(repeats) if w0 is None or not math.isfinite(budget_s) else int(budget_s // max(w0, 1e-9))
+        n = max(1, min(int(repeats), n))
+        while len(walls) < n:
+            last, w, c = timed(solve)
+            walls.append(w)
+            cpus.append(c)
+            owns.append(own_time(last))
+            if w0 is None and sum(walls) > budget_s:
+                break
+    return {
+        "t_solve_s": statistics.median(walls), "t_solve_min_s": min(walls), "t_solve_max_s": max(walls),
+        "t_solve_cpu_s": statistics.median(cpus), "t_solver_own_s": _median(owns),
+        "t_first_s": w0 if w0 is not None else walls[0], "n_timed": len(walls), "warmup": bool(warmup and not single),
+        "t_solve_all_s": walls, "t_solver_own_all_s": owns, "result": last,
+    }
