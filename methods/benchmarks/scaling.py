@@ -32,15 +32,12 @@ never silently dropped):
   of the points per segment, and 19, 79 and 1279 are prime, so the nominal N cannot be
   kept). Linear in S, like the local methods.
 
-IPOPT options: the project's (``IPOPT_COMMON`` + ``tight``), plus, by default, MUMPS' own
-scaling switched off (``ipopt_options``; recorded in every row). With MUMPS' default
-scaling, Hermite-Simpson at N = 1280 degenerates once mu reaches ~1e-8.6: 58 of the first
-60 s of CPU go to MUMPS (delayed pivots, fill-in, "MUMPS returned INFO(1) = -9 ...
-reallocating") and a solve had not finished after 15 min; with it off, the same NLP
-converges in 60 iterations and ~4.5 s, and at N <= 640 the iterates are unchanged (same
-iteration counts and costs). Until the project adopts that change (a proposed one-line
-patch of ``IPOPT_COMMON``), the study applies it, because otherwise every IPOPT series
-would stop at N = 640 with a timeout. ``ipopt_options: {}`` measures the options as they are.
+IPOPT options: the project's (``IPOPT_COMMON`` + ``tight``; MUMPS' own scaling is off there,
+which this study motivated: with MUMPS' default scaling, Hermite-Simpson at N = 1280
+degenerates once mu reaches ~1e-8.6, 58 of the first 60 s of CPU go to MUMPS and a solve had
+not finished after 15 min; without it, 60 iterations and ~4.5 s). ``ipopt_options`` adds
+options for both IPOPT back ends in each cell's child (recorded in column ``ipopt_extra``),
+e.g. ``{mumps_scaling: 77, mumps_permuting_scaling: 7}`` measures MUMPS' defaults.
 
 After a timeout or an error, the larger N of the same (method, variant, solver) series are
 skipped (status ``not_attempted``, note says why).
@@ -79,10 +76,8 @@ DEFAULTS: dict = {
     "timeout_s": 600.0,  # per cell (child process), build and solves together
     "fit_points": 4,
     # extra IPOPT options for both IPOPT back ends, applied in each cell's child process only
-    # and recorded in the table (column ipopt_extra). Default: MUMPS' own scaling off, the
-    # proposed change of backends/base.py IPOPT_COMMON (see the module docstring); {} runs
-    # the project's options as they are.
-    "ipopt_options": {"mumps_permuting_scaling": 0, "mumps_scaling": 0},
+    # and recorded in the table (column ipopt_extra); {} runs the project's options as they are
+    "ipopt_options": {},
 }
 
 #: CasADi solver-stats phases (``record_time``), callback side

@@ -20,10 +20,14 @@ node_caps:
   casadi_ipopt: 320
   pyomo_ipopt: 320
   scipy_slsqp: 10
-  # Single-segment LGR has a dense differentiation matrix: at N = 320 one casadi_ipopt
-  # solve exceeded the 900 s cell limit, so the method is capped at 160 (use `segments`
-  # for h-meshes at large N). A cap may name a solver or a method; the smaller applies.
-  lgr: 160
+  # Single-segment LGR has a dense differentiation matrix (O(N^2) NLP; CasADi's derivative
+  # generation grows faster still). Measured on this 2-core machine, casadi_ipopt at N = 160:
+  # build 16 s (J1) and 54-60 s (J2, whose u' = D u couples all nodes in the Hessian), solve
+  # 7 s (J1) and 31 s (J2); the six N = 160 cells would be ~6 min of CPU, a third of the run.
+  # At N = 80: build 2-7 s, solve 0.5-2.8 s. So the full run caps LGR at 80 (its convergence
+  # is visible well before; `segments` gives h-meshes at large N, see `snakemake scaling`).
+  # A cap may name a solver or a method; the smaller applies.
+  lgr: 80
 sweeps:
   main:                   # method x N x solver x objective, the paper's sign and tight tolerances
     methods: [trapezoid, hermite_simpson, hermite_simpson_compressed, lgr, bspline]
