@@ -1338,10 +1338,12 @@ def convergence_table(runs: pd.DataFrame, objective: str = "tension", solver: st
             ok = bool(r.success)
             err = (abs(_f(r.cost) - _f(finest["cost"])) if ok and finest is not None and r.N != finest["N"]
                    else math.nan)
-            rows.append(dict(method=m, N=int(r.N), success=ok, defect_max=_f(r.defect_max) if ok else math.nan,
+            rows.append(dict(method=m, N=int(r.N), success=ok, status=str(getattr(r, "status", "")),
+                             defect_max=_f(r.defect_max) if ok else math.nan,
                              cost=_f(r.cost) if ok else math.nan, cost_err=err,
                              N_finest=int(finest["N"]) if finest is not None else math.nan))
-    return pd.DataFrame(rows, columns=["method", "N", "success", "defect_max", "cost", "cost_err", "N_finest"])
+    return pd.DataFrame(rows, columns=["method", "N", "success", "status", "defect_max", "cost", "cost_err",
+                                       "N_finest"])
 
 
 def _n_ticks(ax, ns) -> None:
@@ -1364,30 +1366,43 @@ def fig_convergence(runs: pd.DataFrame, objective: str = "tension", solver: str 
     from .plotting import new_figure, style
 
     conv = convergence_table(runs, objective, solver, cable_sign, tolerances)
+    cols = (("defect_max", "(a) max dense defect", "defect"),
+            ("cost_err", r"(b) $|J_N - J_{N_{finest}}|$", f"{OBJECTIVE_SYMBOL.get(objective, objective)} error"))
     with style():
-        fig = new_figure(figsize=(7.4, 3.9))
+        fig = new_figure(figsize=(7.4, 4.6))
         axes = fig.subplots(1, 2, sharex=True)
         methods = list(dict.fromkeys(conv["method"]))
-        for ax, col, title in ((axes[0], "defect_max", "(a) max dense defect"),
-                               (axes[1], "cost_err", r"(b) $|J_N - J_{N_{finest}}|$")):
-            for m in methods:
-                s = conv[conv["method"] == m]
+        handles, labels = [], []
+        for m in methods:
+            s = conv[conv["method"] == m]
+            st = style_for(m, METHOD_STYLE, methods)
+            parts, line = [], None
+            for ax, (col, _, what) in zip(axes, cols):
                 y = s[col].to_numpy(float)
                 ok = np.isfinite(y) & (y > 0)
                 if not ok.any():
                     continue
-                st = style_for(m, METHOD_STYLE, methods)
                 slope = loglog_slope(s["N"], y)
-                failed = s.loc[~s["success"].astype(bool), "N"].tolist()
-                label = f"{method_label(m)} (slope {slope:.2f})" if math.isfinite(slope) else f"{method_label(m)} (slope n/a)"
-                if failed:
-                    label += f"; no success at N = {', '.join(map(str, failed))}"
-                ax.loglog(s["N"].to_numpy()[ok], y[ok], color=st["color"], linestyle=st["linestyle"],
-                          marker=st["marker"], markersize=4, label=label)
+                parts.append(f"{slope:.2f} ({what})" if math.isfinite(slope) else f"n/a ({what})")
+                (line,) = ax.loglog(s["N"].to_numpy()[ok], y[ok], color=st["color"], linestyle=st["linestyle"],
+                                    marker=st["marker"], markersize=4)
+            if line is None:
+                continue
+            unsolved = ~s["success"].astype(bool)
+            capped = s.loc[unsolved & (s["status"] == "not_attempted"), "N"].tolist()
+            failed = s.loc[unsolved & (s["status"] != "not_attempted"), "N"].tolist()
+            label = f"{method_label(m)}: slope {', '.join(parts)}"
+            if failed:
+                label += f"; no success at N = {', '.join(map(str, failed))}"
+            if capped:
+                label += f"; N = {', '.join(map(str, capped))} not attempted (node cap)"
+            handles.append(line)
+            labels.append(label)
+        for ax, (_, title, _) in zip(axes, cols):
             ax.set_xlabel("nodes $N$")
             ax.set_title(title, loc="left")
-            if ax.get_legend_handles_labels()[0]:
-                ax.legend(frameon=False, fontsize=6.5, loc="best")
+        if handles:
+            fig.legend(handles, labels, loc="outside lower center", ncol=1, frameon=False, fontsize=7)
         _n_ticks(axes[0], conv["N"])
         axes[0].set_ylabel("max dense defect (∞-norm)")
         axes[1].set_ylabel(f"{OBJECTIVE_SYMBOL.get(objective, objective)} error (NLP cost)")
@@ -1577,3 +1592,33 @@ def write_csv(path: str | Path, table: pd.DataFrame) -> Path:
 def print_summary(lines: Iterable[str], file=None) -> None:
     for ln in lines:
         print(ln, file=file or sys.stdout)
+
+
+# --- the README's copy of Tables 3 and 4 ----------------------------------------------
+#: the blocks of a comparison table the README shows (the paper's cable sign, both tolerances)
+README_BLOCKS = ("A", "B")
+
+
+def table_blocks(table_md: str, blocks: Sequence[str] = README_BLOCKS) -> str:
+    """The named ``## Block X`` sections of a generated comparison table, headings demoted."""
+    parts = re.split(r"(?m)^(?=## )", table_md)
+    keep = [p for p in parts if re.match(r"## Block (\w)\b", p) and re.match(r"## Block (\w)\b", p).group(1) in blocks]
+    if len(keep) != len(blocks):
+        raise ValueError(f"table has no block(s) {', '.join(blocks)}")
+    return "".join("##" + p.rstrip() + "\n\n" for p in keep).rstrip() + "\n"
+
+
+def readme_marks(name: str) -> tuple[str, str]:
+    return (f"<!-- {name}: generated from paper_figures/{name}.md by `snakemake readme_tables`; do not edit -->",
+            f"<!-- end {name} -->")
+
+
+def embed_in_readme(readme: str, tables: Mapping[str, str]) -> str:
+    """``readme`` with the text between each table's marks replaced by its README blocks."""
+    for name, md in tables.items():
+        begin, end = readme_marks(name)
+        i, j = readme.find(begin), readme.find(end)
+        if i < 0 or j < i:
+            raise ValueError(f"README has no '{begin}' ... '{end}' section")
+        readme = readme[: i + len(begin)] + "\n" + table_blocks(md) + readme[j:]
+    return readme

@@ -284,3 +284,26 @@ def test_performance_profile_counts_failures_as_unsolved():
 
 def test_tex_escape():
     assert P.tex_escape("a_b 5 % `x_y` Δcost ≤") == r"a\_b 5 \% \texttt{x\_y} $\Delta$cost $\le$"
+
+
+# --- the README's copy of Tables 3 and 4 ------------------------------------------------
+def test_readme_shows_the_committed_tables_3_and_4():
+    """The README's Tables 3 and 4 are Blocks A and B of the committed files, unedited."""
+    readme = (ROOT / "README.md").read_text()
+    for name in ("table3", "table4"):
+        md = (ROOT / "paper_figures" / f"{name}.md").read_text()
+        begin, end = P.readme_marks(name)
+        shown = readme[readme.index(begin) + len(begin): readme.index(end)].strip()
+        assert shown == P.table_blocks(md).strip(), f"README's {name} differs: run `snakemake --cores 2 readme_tables`"
+        assert "#### Block A" in shown and "#### Block B" in shown and "Block C" not in shown
+
+
+def test_embed_in_readme_replaces_only_between_the_marks():
+    md = "# T\n\nintro\n\n## Block A: x\n\n| a |\n\n## Block B: y\n\n| b |\n\n## Block C: z\n\n| c |\n\nNotes:\n"
+    begin, end = P.readme_marks("table3")
+    readme = f"top\n{begin}\nstale\n{end}\nbottom\n"
+    out = P.embed_in_readme(readme, {"table3": md})
+    assert out == f"top\n{begin}\n#### Block A: x\n\n| a |\n\n#### Block B: y\n\n| b |\n{end}\nbottom\n"
+    assert P.embed_in_readme(out, {"table3": md}) == out  # idempotent
+    with pytest.raises(ValueError, match="no '<!-- table4"):
+        P.embed_in_readme(readme, {"table4": md})

@@ -73,7 +73,7 @@ rule scaling_study:
         provenance=f"{BENCH_TABLES}/scaling_provenance.json",
     params:
         options=BENCH_OPTIONS["scaling"],
-    threads: workflow.cores
+    threads: lambda wildcards: workflow.cores  # lazily: `snakemake --report` runs without --cores
     conda:
         "../envs/benchmark.yaml"
     log:
@@ -93,7 +93,7 @@ rule peers_study:
         provenance=f"{BENCH_TABLES}/peers_provenance.json",
     params:
         options=BENCH_OPTIONS["peers"],
-    threads: workflow.cores
+    threads: lambda wildcards: workflow.cores  # lazily: `snakemake --report` runs without --cores
     conda:
         "../envs/benchmark.yaml"
     log:
@@ -114,7 +114,7 @@ rule bench_profile_study:
         provenance=f"{BENCH_TABLES}/bench_profile_provenance.json",
     params:
         options=BENCH_OPTIONS["profile"],
-    threads: workflow.cores
+    threads: lambda wildcards: workflow.cores  # lazily: `snakemake --report` runs without --cores
     conda:
         "../envs/benchmark.yaml"
     log:

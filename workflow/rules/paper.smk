@@ -26,6 +26,7 @@ PAPER_ARTIFACTS = PAPER_TABLES + PAPER_FIGURES + ["paper_figures/findings.md"]
 
 localrules:
     paper,
+    readme_tables,
     table3,
     table4,
     table5,
@@ -230,3 +231,22 @@ rule fig_profile:
         "paper_figures/logs/profile.log",
     script:
         "../scripts/paper_figure.py"
+
+
+rule readme_tables:
+    """Copy Blocks A and B of Tables 3 and 4 into the README (between its marks)."""
+    input:
+        table3="paper_figures/table3.md",
+        table4="paper_figures/table4.md",
+        code=PAPER_CODE,
+    output:
+        touch(f"{RES}/logs/readme_tables.done"),
+    log:
+        f"{RES}/logs/readme_tables.log",
+    run:
+        from methods.paper import embed_in_readme
+
+        readme = Path("README.md")
+        tables = {name: Path(input[name]).read_text() for name in ("table3", "table4")}
+        readme.write_text(embed_in_readme(readme.read_text(), tables))
+        Path(log[0]).write_text("README.md: Tables 3 and 4 (Blocks A, B) copied\n")
