@@ -18,7 +18,7 @@ import pytest
 from methods import timing
 from methods.benchmarks import common, peers, scaling
 from methods.benchmarks.variants import (CasadiPreparedOptions, HermiteSimpsonCompressedLifted, HermiteSimpsonLifted,
-                                         pyomo_nlp_named_elementary, same_nlp)
+                                         same_nlp)
 from methods.config import load_params
 from methods.problems import make_problem
 from methods.transcriptions import METHODS
@@ -211,12 +211,14 @@ def test_casadi_options_variant_is_the_same_solver(ocp):
 
 
 def test_pyomo_named_elementary_is_the_same_nlp(ocp):
+    """Naming sin/cos/sqrt/... (the default) changes the representation, not the NLP."""
     from methods.backends import solver_options
     from methods.backends.pyomo_ipopt import PyomoPrepared
     from methods.backends.pyomo_nlp import PyomoNLP
 
     tr = METHODS["hermite_simpson"](ocp, 5)
-    a, b = PyomoNLP(), pyomo_nlp_named_elementary()
+    a, b = PyomoNLP(named_elementary=False), PyomoNLP()
+    assert b.named_elementary and not a.named_elementary
     tr.build(a)
     tr.build(b)
     pa, pb = (PyomoPrepared(n, solver_options("tight", "ipopt")) for n in (a, b))

@@ -17,17 +17,34 @@ import math
 import numpy as np
 import pyomo.environ as pyo
 
-from ..mathops import pyomo_ops
+from ..mathops import _namespace, pyomo_ops
 from ..nlp import NLP
 
 
 class PyomoNLP(NLP):
-    def __init__(self, name: str = "nlp", subexpressions: bool = True):
+    """``subexpressions``: name the inputs and outputs of lifted functions (see ``lift``).
+
+    ``named_elementary`` (default: as ``subexpressions``): name the result of every ``sin``,
+    ``cos``, ``sqrt``, ``exp`` and ``tanh`` too. Pyomo expressions are trees: in the CDPR
+    dynamics a cable length sqrt(L.L) is used by all three components of the unit vector s_i,
+    and cos/sin of the angles by every entry of E_i, so without names the NL writer (and ASL
+    at every evaluation) expands each of them many times over. Measured (``snakemake --cores 1
+    bench_profile``, Hermite-Simpson J1): solve 32 -> 23 ms at N = 10 and 341 -> 194 ms at
+    N = 80, build 1.19 -> 0.58 s at N = 80; the NLP is the same (tests/test_benchmarks.py).
+    """
+
+    def __init__(self, name: str = "nlp", subexpressions: bool = True, named_elementary: bool | None = None):
         super().__init__()
-        self.ops = pyomo_ops()
         self.model = pyo.ConcreteModel(name=name)
-        #: name the inputs and outputs of lifted functions as Pyomo ``Expression``s (see ``lift``)
         self.subexpressions = subexpressions
+        self.named_elementary = subexpressions if named_elementary is None else named_elementary
+        if self.named_elementary:
+            def named(fn):
+                return lambda e: self._named(fn(e))
+
+            self.ops = _namespace("pyomo_named", *(named(f) for f in (pyo.sin, pyo.cos, pyo.sqrt, pyo.exp, pyo.tanh)))
+        else:
+            self.ops = pyomo_ops()
         self.model.lifted = pyo.Expression(pyo.Any)
         self._n_lifted = 0
         #: scalar VarData, in declaration order (the flat solution vector's order)

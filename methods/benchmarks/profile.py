@@ -17,7 +17,8 @@ Sections (each measured in its own fresh child process, threads pinned to 1):
    split into the transcription (Pyomo model), the NL file + ASL load + cyipopt problem; the
    solve (PyNumero route, the project's default) and the ``SolverFactory('cyipopt')`` route
    (NL file per solve); variants ``subexpressions=False`` (no named lifted inputs/outputs)
-   and ``named_elementary`` (``variants.pyomo_nlp_named_elementary``, the proposed patch).
+   and ``unnamed_elementary`` (``PyomoNLP(named_elementary=False)``: elementary functions not
+   named, as before the project adopted naming them).
    A cProfile of one solve splits it into IPOPT's own time, ASL evaluations and the Python
    glue of the cyipopt callbacks (profiler overhead inflates the glue; shares are indicative).
 3. ``casadi_options``: HS J1 at N = 10 and N = 640 with the ``nlpsol`` option sets of
@@ -49,8 +50,10 @@ DEFAULTS: dict = {
     "tolerances": "tight",
     "repeats": 50,  # the N = 10 solves are milliseconds: many repeats
     "pyomo_nodes": [10, 80],
-    "pyomo_variants": ["project", "no_subexpressions", "named_elementary", "solverfactory"],
-    "option_nodes": [10, 640],
+    "pyomo_variants": ["project", "no_subexpressions", "unnamed_elementary", "solverfactory"],
+    # jit at N = 640: gcc -O2 ran 15 min and 6 GB on the generated C and failed (measured);
+    # the N = 10 comparison is the one that finishes
+    "option_nodes": [10],
     "option_sets": ["default", "jit_gcc_O2", "jit_gcc_O0", "cse"],
     "option_repeats": 5,
     "build_nodes": 2560,
@@ -154,12 +157,12 @@ def measure_pyomo(task: Mapping) -> dict:
     from ..backends.pyomo_nlp import PyomoNLP
     from ..runner import resolve
     from .common import time_solves
-    from .variants import pyomo_nlp_named_elementary
 
     variant = task["variant"]
     cell = resolve(_spec(task, "pyomo_ipopt"))
-    if variant == "named_elementary":
-        make = pyomo_nlp_named_elementary
+    if variant == "unnamed_elementary":
+        def make():
+            return PyomoNLP(named_elementary=False)
     elif variant == "no_subexpressions":
         def make():
             return PyomoNLP(subexpressions=False)

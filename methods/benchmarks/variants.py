@@ -11,12 +11,8 @@ the code as it is, on the same machine in the same run, and checked to give the 
   Same variables, constraints and cost (checked by ``same_nlp``).
 - ``CasadiPreparedOptions``: ``casadi_ipopt``'s prepared NLP with extra ``nlpsol`` options
   (``jit``/``compiler``/``jit_options``, ``cse`` ...).
-- ``PyomoNLPNamedElementary``: ``pyomo_ipopt``'s model with the result of every ``sin``,
-  ``cos``, ``sqrt``, ``exp`` and ``tanh`` a named ``Expression`` (an AMPL defined variable),
-  like the inputs and outputs of lifted functions already are. Pyomo expressions are trees:
-  in the CDPR dynamics a cable length sqrt(L.L) is used by all three components of the
-  unit vector s_i, and cos/sin of the angles by every entry of E_i, so without names the NL
-  writer (and ASL at every evaluation) expands each of them many times over.
+- (adopted) naming Pyomo's elementary functions is now the project's default
+  (``PyomoNLP(named_elementary=True)``); the profile measures ``named_elementary=False``.
 """
 
 from __future__ import annotations
@@ -186,26 +182,4 @@ def same_nlp(nlp_a, nlp_b, points: int = 2, seed: int = 0, rtol: float = 1e-10) 
     return worst
 
 
-# --- Pyomo: named elementary functions ---------------------------------------------------
-def pyomo_nlp_named_elementary(subexpressions: bool = True):
-    """A ``PyomoNLP`` whose ``ops`` name the result of every elementary function."""
-    import pyomo.environ as pyo
-
-    from ..backends.pyomo_nlp import PyomoNLP
-    from ..mathops import _namespace
-
-    nlp = PyomoNLP(subexpressions=subexpressions)
-
-    def named(fn):
-        def g(e):
-            return nlp._named(fn(e))
-
-        g.__name__ = getattr(fn, "__name__", "fn")
-        return g
-
-    nlp.ops = _namespace("pyomo_named", named(pyo.sin), named(pyo.cos), named(pyo.sqrt), named(pyo.exp), named(pyo.tanh))
-    return nlp
-
-
-__all__ = ["CASADI_OPTION_SETS", "CasadiPreparedOptions", "HermiteSimpsonCompressedLifted", "HermiteSimpsonLifted",
-           "pyomo_nlp_named_elementary", "same_nlp"]
+__all__ = ["CASADI_OPTION_SETS", "CasadiPreparedOptions", "HermiteSimpsonCompressedLifted", "HermiteSimpsonLifted", "same_nlp"]
