@@ -62,6 +62,17 @@ def test_snakemake_rejects_bad_config_before_any_job(tmp_path):
     assert not (tmp_path / "results").exists()
 
 
+@pytest.mark.skipif(shutil.which("snakemake") is None and not (ROOT / ".venv" / "bin" / "snakemake").exists(),
+                    reason="snakemake not installed")
+def test_snakemake_lint_is_clean():
+    """`snakemake --lint` (issue 5's "done when") reports nothing for the full workflow."""
+    exe = ROOT / ".venv" / "bin" / "snakemake"
+    proc = subprocess.run([str(exe) if exe.exists() else "snakemake", "--lint"], cwd=ROOT, capture_output=True,
+                          text=True, timeout=300)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0 and "Congratulations, your workflow is in a good condition!" in out, out[-2000:]
+
+
 def test_node_cap_takes_the_smaller_of_solver_and_method():
     from methods.sweep import node_cap
 

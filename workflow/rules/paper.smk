@@ -241,12 +241,11 @@ rule readme_tables:
         code=PAPER_CODE,
     output:
         touch(f"{RES}/logs/readme_tables.done"),
+    params:
+        readme="README.md",
+    conda:
+        "../envs/benchmark.yaml"
     log:
         f"{RES}/logs/readme_tables.log",
-    run:
-        from methods.paper import embed_in_readme
-
-        readme = Path("README.md")
-        tables = {name: Path(input[name]).read_text() for name in ("table3", "table4")}
-        readme.write_text(embed_in_readme(readme.read_text(), tables))
-        Path(log[0]).write_text("README.md: Tables 3 and 4 (Blocks A, B) copied\n")
+    script:
+        "../scripts/readme_tables.py"
