@@ -50,7 +50,11 @@ def casadi_ops() -> SimpleNamespace:
     return _namespace("casadi", ca.sin, ca.cos, ca.sqrt, ca.exp, ca.tanh)
 
 
-def pyomo_ops() -> SimpleNamespace:
+def pyomo_ops(wrap=None) -> SimpleNamespace:
+    """Pyomo's functions; ``wrap(e)``, if given, is applied to every result (e.g. to name it)."""
     import pyomo.environ as pyo
 
-    return _namespace("pyomo", pyo.sin, pyo.cos, pyo.sqrt, pyo.exp, pyo.tanh)
+    fns = (pyo.sin, pyo.cos, pyo.sqrt, pyo.exp, pyo.tanh)
+    if wrap is None:
+        return _namespace("pyomo", *fns)
+    return _namespace("pyomo_named", *(lambda e, f=f: wrap(f(e)) for f in fns))

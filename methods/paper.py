@@ -1602,7 +1602,7 @@ README_BLOCKS = ("A", "B")
 def table_blocks(table_md: str, blocks: Sequence[str] = README_BLOCKS) -> str:
     """The named ``## Block X`` sections of a generated comparison table, headings demoted."""
     parts = re.split(r"(?m)^(?=## )", table_md)
-    keep = [p for p in parts if re.match(r"## Block (\w)\b", p) and re.match(r"## Block (\w)\b", p).group(1) in blocks]
+    keep = [p for p in parts if (m := re.match(r"## Block (\w)\b", p)) and m.group(1) in blocks]
     if len(keep) != len(blocks):
         raise ValueError(f"table has no block(s) {', '.join(blocks)}")
     return "".join("##" + p.rstrip() + "\n\n" for p in keep).rstrip() + "\n"

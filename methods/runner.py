@@ -33,7 +33,6 @@ import ctypes
 import math
 import multiprocessing as mp
 import signal
-import statistics
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -220,12 +219,11 @@ def execute(cell: Cell, report=None) -> tuple[dict, dict | None]:
         budget = spec["repeat_budget"]
         tim = time_solves(prepared.solve, spec["repeats"], math.inf if budget is None else float(budget))
         res = tim["result"]
-        own = tim["t_solver_own_all_s"]
         out.update(t_solve_s=tim["t_solve_s"], t_solve_min_s=tim["t_solve_min_s"], t_solve_max_s=tim["t_solve_max_s"],
-                   t_ipopt_s=statistics.median(own) if all(v is not None for v in own) else None,
-                   repeats=tim["n_timed"], status=str(res.status), converged=bool(res.converged),
+                   t_ipopt_s=tim["t_solver_own_s"], repeats=tim["n_timed"], status=str(res.status), converged=bool(res.converged),
                    iterations=int(res.iterations), cost=float(res.cost))
-        out["diagnostics"].update(t_solve_all_s=tim["t_solve_all_s"], t_solver_own_all_s=own,
+        out["diagnostics"].update(t_solve_all_s=tim["series"]["t_solve_s"],
+                                  t_solver_own_all_s=tim["series"]["t_solver_own_s"],
                                   t_warmup_s=tim["t_first_s"], repeats_requested=spec["repeats"],
                                   repeat_budget_s=budget, solver_extra=jsonable(res.extra))
         out["diagnostics"]["stage"] = stage = "check"

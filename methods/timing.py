@@ -37,8 +37,9 @@ def time_solves(solve: Callable[[], Any], repeats: int = 5, budget_s: float = ma
     ``own_time(result)`` extracts the solver's own reported time (e.g. IPOPT's), if any.
     ``warmup=False``: the caller has already solved once (e.g. rockit's first solve, which
     creates its solver), so there is no warm-up here and ``t_first_s`` is the first timed solve.
-    Returns wall/CPU medians, min/max, counts, the first solve's time, and the last result
-    (key ``result``, not serialisable; pop it before writing).
+    Returns wall/CPU medians, min/max, counts, the first solve's time, every timed solve's wall
+    and solver-own time (key ``series``) and the last result (key ``result``, not
+    serialisable); pop those two before writing a table row.
     """
     own_time = own_time or (lambda r: getattr(r, "solver_time_s", None))
     walls, cpus, owns = [], [], []
@@ -63,5 +64,5 @@ def time_solves(solve: Callable[[], Any], repeats: int = 5, budget_s: float = ma
         "t_solve_s": statistics.median(walls), "t_solve_min_s": min(walls), "t_solve_max_s": max(walls),
         "t_solve_cpu_s": statistics.median(cpus), "t_solver_own_s": _median(owns),
         "t_first_s": w0 if w0 is not None else walls[0], "n_timed": len(walls), "warmup": bool(warmup and not single),
-        "t_solve_all_s": walls, "t_solver_own_all_s": owns, "result": last,
+        "series": {"t_solve_s": walls, "t_solver_own_s": owns}, "result": last,
     }

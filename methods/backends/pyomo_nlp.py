@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pyomo.environ as pyo
 
-from ..mathops import _namespace, pyomo_ops
+from ..mathops import pyomo_ops
 from ..nlp import NLP
 
 
@@ -38,13 +38,7 @@ class PyomoNLP(NLP):
         self.model = pyo.ConcreteModel(name=name)
         self.subexpressions = subexpressions
         self.named_elementary = subexpressions if named_elementary is None else named_elementary
-        if self.named_elementary:
-            def named(fn):
-                return lambda e: self._named(fn(e))
-
-            self.ops = _namespace("pyomo_named", *(named(f) for f in (pyo.sin, pyo.cos, pyo.sqrt, pyo.exp, pyo.tanh)))
-        else:
-            self.ops = pyomo_ops()
+        self.ops = pyomo_ops(wrap=self._named if self.named_elementary else None)
         self.model.lifted = pyo.Expression(pyo.Any)
         self._n_lifted = 0
         #: scalar VarData, in declaration order (the flat solution vector's order)

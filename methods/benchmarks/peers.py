@@ -150,8 +150,7 @@ def _measure_ours(task):
     prepared, tb, tbc = timed(lambda: backend.prepare(cell.transcription, task["tolerances"]))
     tim = time_solves(prepared.solve, task["repeats"], task["budget_s"], task["single_solve_above_s"])
     res = tim.pop("result")
-    tim.pop("t_solve_all_s")
-    tim.pop("t_solver_own_all_s")
+    tim.pop("series")
     viol = prepared.nlp.violation(res.w, res.g)
     return {**tim, "t_build_s": tb, "t_build_cpu_s": tbc, "n_var": prepared.nlp.n_var, "n_con": prepared.nlp.n_con,
             "status": res.status, "success": bool(is_success(res.converged, viol)), "iterations": res.iterations,
@@ -277,8 +276,7 @@ def _measure_pyomo_dae(task):
 
     tim = time_solves(solve, task["repeats"], task["budget_s"], task["single_solve_above_s"])
     res = tim.pop("result")
-    tim.pop("t_solve_all_s")
-    tim.pop("t_solver_own_all_s")
+    tim.pop("series")
     if asl is None:  # the sizes as IPOPT saw them (fixed variables removed), untimed
         from pyomo.contrib.pynumero.interfaces.pyomo_nlp import PyomoNLP as AslNLP
 
@@ -347,8 +345,7 @@ def _measure_rockit(task):
 
     tim = time_solves(solve, task["repeats"], task["budget_s"], task["single_solve_above_s"], warmup=False)
     res = tim.pop("result")
-    tim.pop("t_solve_all_s")
-    tim.pop("t_solver_own_all_s")
+    tim.pop("series")
     opti = r._method.opti
     st = res.stats
     return {**tim, "t_build_s": t_def + (t_first - t_ipopt_first), "t_build_cpu_s": c_def + (c_first - t_proc_first),

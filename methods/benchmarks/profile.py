@@ -174,8 +174,7 @@ def measure_pyomo(task: Mapping) -> dict:
     prepared, t_nl, c_nl = timed(lambda: PyomoPrepared(nlp, solver_options(task["tolerances"], "ipopt"), reuse=reuse))
     tim = time_solves(prepared.solve, int(task["repeats"]), float(task.get("budget_s", 20.0)))
     res = tim.pop("result")
-    tim.pop("t_solve_all_s")
-    tim.pop("t_solver_own_all_s")
+    tim.pop("series")
     out = {"N": int(task["N"]), "variant": variant, "n_var": nlp.n_var, "n_con": nlp.n_con, "iterations": res.iterations,
            "status": res.status, "cost": res.cost, "t_transcription_s": t_model0 + t_tr,
            "t_transcription_cpu_s": c_model0 + c_tr, "t_nl_asl_s": t_nl, "t_nl_asl_cpu_s": c_nl,
@@ -204,8 +203,7 @@ def measure_casadi_option(task: Mapping) -> dict:
     tim = time_solves(prepared.solve, int(task["repeats"]), float(task.get("budget_s", 20.0)),
                       task.get("single_solve_above_s"))
     res = tim.pop("result")
-    tim.pop("t_solve_all_s")
-    tim.pop("t_solver_own_all_s")
+    tim.pop("series")
     st = prepared.solver.stats()
     return {"N": int(task["N"]), "option_set": name, "n_var": nlp.n_var, "n_con": nlp.n_con,
             "iterations": res.iterations, "status": res.status, "cost": res.cost,

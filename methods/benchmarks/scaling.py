@@ -179,8 +179,7 @@ def measure_cell(task: Mapping) -> dict:
            "t_build_cpu_s": t_build_cpu, "rss_build_mb": peak_rss_mb()}
     tim = time_solves(prepared.solve, task["repeats"], task["budget_s"], task["single_solve_above_s"])
     res = tim.pop("result")
-    tim.pop("t_solve_all_s")
-    tim.pop("t_solver_own_all_s")
+    tim.pop("series")
     from ..record import is_success
 
     viol = prepared.nlp.violation(res.w, res.g)

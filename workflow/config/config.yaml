@@ -5,9 +5,10 @@ problem: cdpr
 results: results          # where run records and tables go (relative to the repo root)
 repeats: 5                # R: timed solves after one warm-up, median reported (metrics.md)
 # ... but no more timed solves than fit in this many seconds, judged by the warm-up (at least
-# one; the record's `repeats` says how many ran). Every N = 10 cell gets all 5; at N = 320 a
-# B-spline solve takes ~13 s (casadi) and ~23 s (pyomo), and 5 repeats of those alone would
-# be ~10 min of the full run.
+# one; the record's `repeats` says how many ran). Every N = 10 cell gets all 5. At large N a
+# solve takes seconds (measured at N = 320: B-spline/J1 13 s casadi / 23 s pyomo with MUMPS'
+# default scaling, 1.3 s / 2.8 s without; Hermite-Simpson/J2 casadi 5.0 s / 2.4 s), so 5 repeats of every
+# large-N cell would dominate the run.
 repeat_budget_s: 5
 timeout_s: 900            # per-cell wall-clock limit; beyond it the record says "timeout"
 # Per-solver node caps: a cell above its cap is recorded as not_attempted, not dropped.
@@ -23,7 +24,7 @@ node_caps:
   # Single-segment LGR has a dense differentiation matrix (O(N^2) NLP; CasADi's derivative
   # generation grows faster still). Measured on this 2-core machine, casadi_ipopt at N = 160:
   # build 16 s (J1) and 54-60 s (J2, whose u' = D u couples all nodes in the Hessian), solve
-  # 7 s (J1) and 31 s (J2); the six N = 160 cells would be ~6 min of CPU, a third of the run.
+  # 7 s (J1) and 31 s (J2), each solved 1 + repeats times.
   # At N = 80: build 2-7 s, solve 0.5-2.8 s. So the full run caps LGR at 80 (its convergence
   # is visible well before; `segments` gives h-meshes at large N, see `snakemake scaling`).
   # A cap may name a solver or a method; the smaller applies.
