@@ -66,7 +66,7 @@ def build_parser() -> argparse.ArgumentParser:
     from . import __version__
 
     ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
-    sub = ap.add_subparsers(dest="command", metavar="{solve,plot,diff}")
+    sub = ap.add_subparsers(dest="command", metavar="{solve,solve-batch,plot,diff}")
 
     sp = sub.add_parser(
         "solve", help="solve one cell and write its run record",
@@ -161,6 +161,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "(python -m methods diff NEW REFERENCE; see python -m methods diff --help)")
     dp.add_argument("rest", nargs=argparse.REMAINDER)
     dp.set_defaults(func=lambda args: cmd_diff(args.rest))
+    bp = sub.add_parser("solve-batch", add_help=False, help="several cells in one process: a JSON list of "
+                        "{\"argv\": solve arguments, \"log\": path} (what the sweep's batched jobs run)")
+    bp.add_argument("rest", nargs=argparse.REMAINDER)
     return ap
 
 
@@ -256,6 +259,10 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == "diff":  # everything after 'diff' belongs to diff, --help included
         return cmd_diff(argv[1:])
+    if argv and argv[0] == "solve-batch":  # several cells in one process (methods/batch.py)
+        from .batch import main as batch_main
+
+        return batch_main(argv[1:])
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:

@@ -91,13 +91,19 @@ def data_files() -> list[Path]:
 
 def solve_sources(method: str, solver: str) -> list[str]:
     """The files ``python -m methods solve --method METHOD --solver SOLVER`` runs."""
+    return list(_solve_sources(method, solver))
+
+
+@functools.lru_cache(maxsize=None)
+def _solve_sources(method: str, solver: str) -> tuple[str, ...]:
+    # one import scan per (method, back end) and process: Snakemake asks once per job
     from .backends import SOLVERS
     from .transcriptions import METHODS
 
     own = {METHODS[method].__module__, SOLVERS[solver].split(":")[0]}
     others = ({cls.__module__ for cls in METHODS.values()} | {t.split(":")[0] for t in SOLVERS.values()}) - own
     files = closure([f"{NAME}.__main__", *sorted(own)], exclude=others)
-    return [str(p) for p in files + data_files()]
+    return tuple(str(p) for p in files + data_files())
 
 
 def package_sources(*parts: str) -> list[str]:

@@ -8,6 +8,7 @@ values are rejected with a message that names the field.
 from __future__ import annotations
 
 import copy
+import functools
 import math
 from dataclasses import dataclass, field
 from importlib import resources
@@ -25,7 +26,14 @@ class ConfigError(ValueError):
 
 
 def _default_tree() -> dict:
+    """The parameter file's tree (a fresh copy: callers may change it). Parsed once per file
+    content: a sweep resolves it for every cell, thousands of times in one Snakemake plan."""
     text = resources.files("methods").joinpath("data/cdpr.yaml").read_text()
+    return copy.deepcopy(_parse_tree(text))
+
+
+@functools.lru_cache(maxsize=4)
+def _parse_tree(text: str) -> dict:
     return yaml.safe_load(text)
 
 

@@ -24,7 +24,7 @@ from .problems import OBJECTIVES, PROBLEMS, is_import_path
 from .transcriptions import METHODS
 
 TOP_KEYS = {"problem", "results", "repeats", "timeout_s", "node_caps", "sweeps", "resources", "params", "paper_artifacts",
-            "repeat_budget_s", "allow_results_outside", "variants", "sensitivity", "equal_accuracy",
+            "repeat_budget_s", "allow_results_outside", "batch_s", "variants", "sensitivity", "equal_accuracy",
             "robustness",  # the study of workflow/rules/robustness.smk
             "findings", "quiet_timing",  # findings.md's optional inputs; the quiet timings' options
             "scaling", "peers", "breakdown"}  # the last three: benchmark options (workflow/rules/benchmarks.smk)
@@ -76,6 +76,9 @@ def check_config(config: Mapping[str, Any]) -> None:
                 or (math.isfinite(val) and val > MAX_LIMIT_S):
             raise ConfigError(f"config '{key}' must be a positive number of seconds up to {MAX_LIMIT_S:g}, "
                               f"or .inf for no limit; got {val!r}")
+    val = config.get("batch_s", 0)
+    if isinstance(val, bool) or not isinstance(val, (int, float)) or not 0 <= val <= 3600:
+        raise ConfigError(f"config 'batch_s' must be a number of seconds from 0 (one job per cell) to 3600; got {val!r}")
     check_results(config.get("results", "results"), bool(config.get("allow_results_outside", False)))
     caps = config.get("node_caps", {}) or {}
     for name, cap in caps.items():
@@ -368,3 +371,71 @@ def cell_path(cell: Mapping[str, Any], results: str = "results", suffix: str = "
     """Where a cell's record (or, with ``suffix='.npz'``, its trajectories) lives."""
     path = (VARIANT_CELL_PATH if cell.get("variant") else CELL_PATH).format(**cell)
     return f"{results}/" + path[: -len(".json")] + suffix
+
+
+def solve_argv(config: Mapping[str, Any], cell: Mapping[str, Any], out: str,
+               variant_args: Mapping[str, str] | None = None) -> list[str]:
+    """The ``python -m methods solve`` arguments of one sweep cell (rule solve and the batches
+    pass exactly these): its key, the node cap, repeats, repeat budget, time limit, the
+    variant's options (``solve_arguments``, or the variant's entry of ``variant_args`` where
+    the caller has them computed) and the record's path."""
+    argv = ["--problem", str(cell["problem"]), "--objective", str(cell["objective"]), "--method", str(cell["method"]),
+            "--solver", str(cell["solver"]), "--nodes", str(cell["N"]), "--cable-sign", str(cell["cable_sign"]),
+            "--tolerances", str(cell["tolerances"]),
+            "--max-nodes", str(node_cap(config, str(cell["method"]), str(cell["solver"]))),
+            "--repeats", str(config.get("repeats", 1))]
+    if config.get("repeat_budget_s"):
+        argv += ["--repeat-budget", str(config["repeat_budget_s"])]
+    argv += ["--timeout", str(config.get("timeout_s", 600))]
+    variant = str(cell.get("variant") or "")
+    argv += shlex.split(variant_args[variant] if variant_args is not None else solve_arguments(config, variant))
+    return argv + ["--out", out]
+
+
+#: rough CPU seconds of one cell at N = 10, per back end (measured medians: build plus the
+#: warm-up and the timed repeats); used only to pack cells into jobs, never reported
+_COST_N10 = {"casadi_ipopt": 0.3, "pyomo_ipopt": 0.55, "scipy_slsqp": 1.0}
+
+
+def cell_cost(config: Mapping[str, Any], cell: Mapping[str, Any]) -> float:
+    """A rough estimate of a cell's CPU seconds (for packing cells into batches only): a cell
+    above its node cap costs almost nothing; otherwise ~N^1.3 from the N = 10 median, times
+    4 for an adaptive method (several meshes) and N/40 more for single-segment LGR (dense)."""
+    method, solver, n = str(cell["method"]), str(cell["solver"]), int(cell["N"])
+    if n > node_cap(config, method, solver):
+        return 0.02
+    cost = _COST_N10.get(solver, 1.0) * (n / 10) ** 1.3
+    if getattr(METHODS.get(method), "adaptive", False):
+        cost *= 4
+    if method == "lgr" and n > 40:
+        cost *= n / 40
+    return cost
+
+
+def batches(config: Mapping[str, Any], cell_list: list[Mapping[str, Any]], target_s: float) -> list[list[dict]]:
+    """The cells packed into jobs of about ``target_s`` estimated CPU seconds each
+    (``cell_cost``), so that a job's process start and imports (about 1 s, more than an
+    N = 10 solve) are paid once per job, not once per cell. Cells of one back end, method and
+    N go together, the reproduction default's apart from the named variants' (cells above
+    their node cap: one job per back end, default and variants apart);
+    a cell costlier than ``target_s`` is a job of its own. Deterministic: the same config
+    gives the same jobs."""
+    groups: dict[tuple, list[dict]] = {}
+    for c in cell_list:
+        over = int(c["N"]) > node_cap(config, str(c["method"]), str(c["solver"]))
+        key = ("variants" if c.get("variant") else "", str(c["solver"])) + (("not_attempted",) if over else
+                                                                  (str(c["method"]), int(c["N"])))
+        groups.setdefault(key, []).append(dict(c))
+    out = []
+    for key in sorted(groups, key=lambda k: tuple(str(x) for x in k)):
+        chunk, total = [], 0.0
+        for c in groups[key]:
+            cost = cell_cost(config, c)
+            if chunk and total + cost > target_s:
+                out.append(chunk)
+                chunk, total = [], 0.0
+            chunk.append(c)
+            total += cost
+        if chunk:
+            out.append(chunk)
+    return out

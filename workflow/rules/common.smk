@@ -14,7 +14,8 @@ from methods.codedeps import package_sources, solve_sources
 from methods.parameters import CABLE_SIGNS, ConfigError
 from methods.problems import OBJECTIVES
 from methods.report.status import print_status_summary
-from methods.sweep import CELL_PATH, VARIANT_CELL_PATH, VARIANT_NAME, cell_path, cells, node_cap, solve_arguments, variants
+from methods.sweep import (CELL_PATH, VARIANT_CELL_PATH, VARIANT_NAME, batches, cell_path, cells, node_cap, solve_argv,
+                          solve_arguments, variants)
 from methods.transcriptions import METHODS
 
 # A --configfile that defines sweeps, merged into workflow/config/config.yaml, would run the

@@ -1,5 +1,8 @@
-# One job per sweep cell. A failed solve writes its failure record and exits 0 (the CLI
-# does that), so the sweep completes; a crash of the rule machinery still fails loudly.
+import shlex
+
+# One job per sweep cell, unless the config batches cells (`batch_s`, workflow/rules/batches.smk).
+# A failed solve writes its failure record and exits 0 (the CLI does that), so the sweep
+# completes; a crash of the rule machinery still fails loudly.
 
 
 rule solve:
@@ -17,19 +20,13 @@ rule solve:
         runtime=config["resources"]["solve"]["runtime"],
         mem_mb=config["resources"]["solve"]["mem_mb"],
     params:
-        cap=lambda wc: node_cap(config, wc.method, wc.solver),
-        repeats=config["repeats"],
-        budget=(f" --repeat-budget {config['repeat_budget_s']}" if config.get("repeat_budget_s") else ""),
-        timeout=config["timeout_s"],
+        # the cell's `python -m methods solve` arguments (methods.sweep.solve_argv; the batches
+        # of workflow/rules/batches.smk pass the same)
+        args=lambda wc, output: shlex.join(solve_argv(config, dict(wc.items()), output.record, SOLVE_ARGS)),
         py=PY,
-        extra=lambda wc: SOLVE_ARGS[wc.get("variant", "")],
     shell:
-        "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 {params.py} -m methods solve"
-        " --problem {wildcards.problem} --objective {wildcards.objective}"
-        " --method {wildcards.method} --solver {wildcards.solver} --nodes {wildcards.N}"
-        " --cable-sign {wildcards.cable_sign} --tolerances {wildcards.tolerances}"
-        " --max-nodes {params.cap} --repeats {params.repeats}{params.budget} --timeout {params.timeout}{params.extra}"
-        " --out {output.record} > {log} 2>&1"
+        "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 {params.py} -m methods solve {params.args}"
+        " > {log} 2>&1"
 
 
 # A cell of a named variant: the same solve, with the variant's parameter overrides and

@@ -18,6 +18,11 @@ properties:
     description: "at most this many seconds of timed solves per cell, judged by the warm-up (at least one); .inf: no limit"
     anyOf: [{type: number, exclusiveMinimum: 0, maximum: 1.0e+6}, {const: .inf}]
     not: {minimum: 0, maximum: 0}
+  batch_s:
+    description: "pack the cells into jobs of about this many estimated CPU seconds each (one process per job); 0: one job per cell"
+    type: number
+    minimum: 0
+    maximum: 3600
   timeout_s:
     description: "per-cell wall-clock limit (s), at most 1e6; .inf: no limit"
     anyOf: [{type: number, exclusiveMinimum: 0, maximum: 1.0e+6}, {const: .inf}]

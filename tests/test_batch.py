@@ -1,0 +1,119 @@
+"""Batched solves: several sweep cells in one process (``python -m methods solve-batch``,
+``methods.sweep.batches``, workflow/rules/batches.smk) give the records the per-cell rule gives."""
+
+import copy
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from methods.parameters import ConfigError
+from methods.sweep import batches, cell_path, cells, check_config, node_cap, solve_argv
+
+ROOT = Path(__file__).resolve().parent.parent
+CI = yaml.safe_load((ROOT / "workflow" / "config" / "ci.yaml").read_text())
+FULL = yaml.safe_load((ROOT / "workflow" / "config" / "config.yaml").read_text())
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+
+
+@pytest.mark.parametrize("cfg", [CI, FULL], ids=["ci", "full"])
+def test_every_cell_is_in_exactly_one_batch_and_the_packing_is_stable(cfg):
+    cs = cells(cfg)
+    packed = batches(cfg, cs, 20)
+    keys = sorted(cell_path(c) for b in packed for c in b)
+    assert keys == sorted(cell_path(c) for c in cs)
+    assert batches(cfg, cs, 20) == packed  # the same config gives the same jobs
+    for b in packed:
+        # one back end, method and N per batch; the cells above their cap apart (one back end)
+        over = {c["N"] > node_cap(cfg, c["method"], c["solver"]) for c in b}
+        assert len(over) == 1 and len({c["solver"] for c in b}) == 1
+        if not over.pop():
+            assert len({(c["method"], c["N"]) for c in b}) == 1
+    assert len(packed) < len(cs) / 2  # the point of batching: far fewer processes than cells
+
+
+def test_a_zero_budget_means_one_job_per_cell_and_a_bad_one_is_refused():
+    cs = cells(CI)
+    assert all(len(b) == 1 for b in batches(CI, cs, 0))
+    for bad in (-1, "20", True, 1e9):
+        cfg = copy.deepcopy(CI)
+        cfg["batch_s"] = bad
+        with pytest.raises(ConfigError, match="batch_s"):
+            check_config(cfg)
+
+
+def test_solve_argv_is_the_command_of_rule_solve():
+    cell = dict(problem="cdpr", objective="tension", method="lgr", solver="scipy_slsqp", cable_sign="paper",
+                tolerances="tight", N=20)
+    argv = solve_argv(FULL, cell, "out/N20.json")
+    assert argv[argv.index("--max-nodes") + 1] == "10"  # SLSQP's cap: the cell is recorded as not attempted
+    assert argv[argv.index("--repeats") + 1] == str(FULL["repeats"])
+    assert argv[argv.index("--repeat-budget") + 1] == str(FULL["repeat_budget_s"])
+    assert argv[-2:] == ["--out", "out/N20.json"]
+    real = solve_argv(FULL, {**cell, "variant": "real", "cable_sign": "physical"}, "o.json")
+    assert ["--variant", "real"] == real[real.index("--variant"):real.index("--variant") + 2]
+    assert "z_max=1.5" in real and "kinematics=exact" in real
+
+
+def _cli(*args, stdin=None):
+    return subprocess.run([sys.executable, "-m", "methods", *args], input=stdin, capture_output=True, text=True,
+                          cwd=ROOT, timeout=300)
+
+
+def test_a_batch_writes_the_records_a_single_cell_run_writes(tmp_path):
+    cell = dict(problem="cdpr", objective="tension", method="hermite_simpson", solver="casadi_ipopt",
+                cable_sign="paper", tolerances="tight", N=10)
+    cfg = {**CI, "repeats": 1}
+    over = {**cell, "solver": "scipy_slsqp", "N": 20}
+    items = [{"argv": solve_argv(cfg, c, str(tmp_path / f"b{i}.json")), "log": str(tmp_path / "logs" / f"b{i}.log")}
+             for i, c in enumerate([cell, over])]
+    proc = _cli("solve-batch", "-", stdin=json.dumps(items))
+    assert proc.returncode == 0, proc.stderr
+    assert "[2/2] ok" in proc.stdout
+    single = _cli("solve", *solve_argv(cfg, cell, str(tmp_path / "single.json")))
+    assert single.returncode == 0, single.stderr
+    a, b = (json.loads((tmp_path / n).read_text()) for n in ("b0.json", "single.json"))
+    assert a["status"] == b["status"] and a["success"] and a["iterations"] == b["iterations"]
+    assert a["cost"] == pytest.approx(b["cost"], rel=1e-12)
+    assert json.loads((tmp_path / "b1.json").read_text())["status"] == "not_attempted"
+    assert (tmp_path / "b0.npz").is_file()
+    # the cell's own output (its summary line) went to the cell's log, not the batch's
+    summary = "hermite_simpson/casadi_ipopt N=10: status Solve_Succeeded"
+    assert summary in (tmp_path / "logs" / "b0.log").read_text() and summary not in proc.stdout
+
+
+def test_a_cell_that_cannot_run_does_not_stop_the_others(tmp_path):
+    good = solve_argv({**CI, "repeats": 1}, dict(problem="cdpr", objective="tension", method="trapezoid",
+                      solver="scipy_slsqp", cable_sign="paper", tolerances="tight", N=20), str(tmp_path / "ok.json"))
+    items = [{"argv": ["--method", "rk4", "--out", str(tmp_path / "bad.json")], "log": str(tmp_path / "bad.log")},
+             {"argv": good, "log": str(tmp_path / "ok.log")}]
+    proc = _cli("solve-batch", "-", stdin=json.dumps(items))
+    assert proc.returncode == 1
+    assert "1 of 2 cells could not run" in proc.stderr and "bad.log" in proc.stderr
+    assert "rk4" in (tmp_path / "bad.log").read_text()
+    assert (tmp_path / "ok.json").is_file()
+
+
+@pytest.mark.parametrize("payload", ["{}", "[1, 2]", "not json"])
+def test_bad_batch_input_is_one_sentence(payload):
+    proc = _cli("solve-batch", "-", stdin=payload)
+    assert proc.returncode == 2 and "cannot read the cells" in proc.stderr and "Traceback" not in proc.stderr
+
+
+@pytest.mark.slow  # a Snakemake dry run: ~10 s
+@pytest.mark.skipif(not SNAKEMAKE.exists(), reason="snakemake is not installed beside this Python")
+def test_snakemake_plans_batches_that_cover_every_record(tmp_path):
+    cfg = {**copy.deepcopy(CI), "batch_s": 20, "results": "results/test_batch_plan"}
+    path = tmp_path / "b.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    proc = subprocess.run([str(SNAKEMAKE), "-n", "--cores", "1", "--configfile", str(path),
+                           "--replace-workflow-config", "--forceall"], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    assert "rule solve:" not in out and "rule solve_batch_0:" in out
+    n_batches = sum(1 for ln in out.splitlines() if ln.startswith("rule solve_batch_"))
+    assert n_batches == len(batches(cfg, cells(cfg), 20))
