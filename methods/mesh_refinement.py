@@ -4,8 +4,10 @@
 
 Starting from the transcription's initial mesh: build the NLP (``backend.prepare``), solve
 it, estimate the error on every interval (``transcription.mesh_errors``), and, while the
-largest estimate is above ``transcription.mesh_tol`` and fewer than ``mesh_max_iter``
-refinements were made, refine the mesh (``transcription.refined``, warm-started from the
+largest estimate is above ``transcription.mesh_tol`` (or, with the option ``junctions``,
+an interval where the active set of the bounds and path constraints changes is still longer
+than the criterion allows: docs/adaptive.md, "Junctions and switches") and fewer than
+``mesh_max_iter`` refinements were made, refine the mesh (``transcription.refined``, warm-started from the
 solution) and repeat. The loop also stops when a solve does not converge (its solution is
 no basis for a refinement), and before a refined mesh above the solver's node cap (the
 sweep's ``node_caps``, the CLI's ``--max-nodes``): the cap bounds every mesh a cell solves.
@@ -59,6 +61,8 @@ def refine(transcription, backend, tolerances: str = "tight", report=None, max_n
         res = prepared.solve()
         values = prepared.nlp.unpack(res.w)
         errors = tr.mesh_errors(values)
+        # the junction criterion (option ``junctions``): None when off or without multipliers
+        split = tr.junction_splits(values, res, prepared.nlp) if getattr(tr, "junctions", False) else None
         t_iter = time.perf_counter() - start
         t_total += t_iter
         table = tr.mesh_table(values)
@@ -67,14 +71,15 @@ def refine(transcription, backend, tolerances: str = "tight", report=None, max_n
                         "converged": bool(res.converged), "nlp_iterations": int(res.iterations),
                         "cost": float(res.cost), "t_build_s": t_build,
                         "t_iteration_s": t_iter,
+                        "junction_splits": None if split is None else int(np.count_nonzero(split)),
                         "mesh": {**{k: np.asarray(v) for k, v in table.items()}, "error": np.asarray(errors, float)}})
         if report is not None:
             report(summary(history))
-        done = bool(np.max(errors) <= tr.mesh_tol)
+        done = bool(np.max(errors) <= tr.mesh_tol) and (split is None or not split.any())
         if done or it >= tr.mesh_max_iter or not res.converged:
             stop = "tolerance" if done else ("mesh_max_iter" if res.converged else "not_converged")
             break
-        new = tr.refined(values, errors)
+        new = tr.refined(values, errors) if split is None else tr.refined(values, errors, split=split)
         if max_nodes is not None and new.N > max_nodes:
             stop = "node_cap"
             break

@@ -11,6 +11,15 @@ initial degree). The uniform N is found by doubling, then bisection, on the meas
 over the uniform meshes with no mesh point on a corner or switch (``aligned``). CasADi +
 IPOPT, 'tight' tolerances.
 
+    python -m methods.report.adaptive_mesh_sizes --junctions
+
+The same for Bryson-Denham and the block move with the junction criterion on (option
+``junctions``, docs/adaptive.md), every NLP (adaptive and uniform) solved with IPOPT's
+``tol`` and ``constr_viol_tol`` at ``NLP_TOL_FACTOR`` times the mesh tolerance: at 'tight'
+(1e-8) IPOPT's barrier leaves a bound-constrained state or control off its bound by
+mu / lambda, which reaches 1e-6-1e-5 of the state on refined meshes (each node's multiplier
+shrinks with its quadrature weight), above a mesh tolerance of 1e-6.
+
 The state error is max_t max_i |x_i(t) - x*_i(t)| / (1 + max_t |x*_i|) on 20001 points (the
 minimum-time problem: on [0, min(t_f, t_f*)]).
 """
@@ -22,6 +31,9 @@ import sys
 import numpy as np
 
 from ..backends import get_solver
+from ..backends.base import solver_options
+from ..backends.casadi_ipopt import CasadiIpopt, CasadiPrepared
+from ..backends.casadi_nlp import CasadiNLP
 from ..mesh_refinement import refine
 from ..problems import known
 from ..transcriptions import METHODS
@@ -39,6 +51,22 @@ CASES = {
 }
 FIXED = {"lgr_adaptive": "lgr", "hermite_simpson_adaptive": "hermite_simpson"}
 TOLS = (1e-4, 1e-6)
+#: with the junction criterion: IPOPT's tolerances at this factor times the mesh tolerance
+NLP_TOL_FACTOR = 1e-5
+
+
+class IpoptAt(CasadiIpopt):
+    """``casadi_ipopt`` with IPOPT's ``tol`` and ``constr_viol_tol`` set to ``tol`` (the other
+    options of the tolerance setting kept)."""
+
+    def __init__(self, tol: float):
+        self.tol = float(tol)
+
+    def prepare(self, transcription, tolerances="tight") -> CasadiPrepared:
+        nlp = CasadiNLP()
+        transcription.build(nlp)
+        return CasadiPrepared(nlp, {**solver_options(tolerances, "ipopt"), "tol": self.tol,
+                                    "constr_viol_tol": self.tol})
 
 
 def state_error(traj, x_star, t_end=None) -> float:
@@ -53,12 +81,12 @@ def _err(key, traj, opt) -> float:
     return state_error(traj, x_star, t_end=min(traj.tf, J_star) if key == "min_time_block_move" else None)
 
 
-def uniform_error(key: str, method: str, n: int) -> tuple[float, int]:
+def uniform_error(key: str, method: str, n: int, solver=None) -> tuple[float, int]:
     """State error of the uniform mesh number n of ``method`` ('lgr': n segments of 4 points)."""
     make, closed, _ = CASES[key]
     ocp = make()
     tr = METHODS[method](ocp, 4 * n + 1, segments=n) if method == "lgr" else METHODS[method](ocp, n)
-    prep = get_solver("casadi_ipopt").prepare(tr)
+    prep = (solver or get_solver("casadi_ipopt")).prepare(tr)
     res = prep.solve()
     return _err(key, tr.trajectory(prep.nlp.unpack(res.w)), closed()), tr.N
 
@@ -73,31 +101,35 @@ def aligned(key: str, method: str, n: int) -> bool:
     return {"bryson_denham": parts % 3 == 0, "min_time_block_move": parts % 2 == 0}.get(key, False)
 
 
-def smallest_uniform(key: str, method: str, target: float, n_max: int = 4096) -> tuple[int, float]:
+def smallest_uniform(key: str, method: str, target: float, n_max: int = 4096, solver=None) -> tuple[int, float]:
     """The smallest uniform mesh (never aligned with a corner) with a state error <= target,
     by doubling then bisection over the admissible sizes; (-1, nan) if none up to n_max."""
     sizes = [n for n in range(1 if method == "lgr" else 2, n_max + 1) if not aligned(key, method, n)]
+    uniform = lambda n: uniform_error(key, method, n, solver)  # noqa: E731
     lo, hi = -1, 0
-    while uniform_error(key, method, sizes[hi])[0] > target:
+    while uniform(sizes[hi])[0] > target:
         lo, hi = hi, 2 * hi + 1
         if hi >= len(sizes):
             return -1, float("nan")
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        lo, hi = (mid, hi) if uniform_error(key, method, sizes[mid])[0] > target else (lo, mid)
-    e, N = uniform_error(key, method, sizes[hi])
+        lo, hi = (mid, hi) if uniform(sizes[mid])[0] > target else (lo, mid)
+    e, N = uniform(sizes[hi])
     return N, e
 
 
-def rows():
-    solver = get_solver("casadi_ipopt")
+def rows(junctions: bool = False):
     for key, (make, closed, n0) in CASES.items():
+        if junctions and key == "hypersensitive":
+            continue  # no bound is active: the criterion never splits (tests/test_adaptive.py)
         for method, N0 in n0.items():
             for tol in TOLS:
-                ref = refine(METHODS[method](make(), N0, mesh_tol=tol), solver, "tight")
+                solver = IpoptAt(NLP_TOL_FACTOR * tol) if junctions else get_solver("casadi_ipopt")
+                options = {"junctions": True} if junctions else {}
+                ref = refine(METHODS[method](make(), N0, mesh_tol=tol, **options), solver, "tight")
                 tr = ref.transcription
                 err = _err(key, tr.trajectory(ref.prepared.nlp.unpack(ref.result.w)), closed())
-                Nu, eu = smallest_uniform(key, FIXED[method], err)
+                Nu, eu = smallest_uniform(key, FIXED[method], err, solver=solver)
                 yield {"problem": key, "method": method, "mesh_tol": tol, "N0": N0,
                        "meshes": len(ref.history), "N_final": tr.N, "intervals": tr.n_intervals,
                        "estimate": ref.history[-1]["error_max"], "state_error": err,
@@ -105,11 +137,15 @@ def rows():
 
 
 def main(argv=None) -> int:
+    args = sys.argv[1:] if argv is None else list(argv)
+    if any(a != "--junctions" for a in args):
+        print(f"unknown arguments {args}; the only option is --junctions", file=sys.stderr)
+        return 2
     cols = ("problem", "method", "mesh_tol", "N0", "meshes", "N_final", "intervals", "estimate", "state_error",
             "uniform", "N_uniform", "uniform_error")
     print("| " + " | ".join(cols) + " |")
     print("|" + "---|" * len(cols))
-    for r in rows():
+    for r in rows(junctions="--junctions" in args):
         cells = [f"{r[c]:.1e}" if isinstance(r[c], float) else str(r[c]) for c in cols]
         print("| " + " | ".join(cells) + " |", flush=True)
     return 0

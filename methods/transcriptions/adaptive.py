@@ -88,6 +88,48 @@ class AdaptiveMesh:
     def n_intervals(self) -> int:
         raise NotImplementedError
 
+    def _junction_times(self, values) -> tuple[np.ndarray, dict[str, tuple[str, np.ndarray]]]:
+        """The interval boundaries (s) and, per NLP block that carries bounds or path
+        constraints at mesh points, (its quantity, its times in s): blocks of one quantity
+        (controls at nodes and at midpoints) form one time series."""
+        raise NotImplementedError
+
+    # --- the junction criterion (docs/adaptive.md, "Junctions and switches") ------------------
+    #: the option ``junctions`` (set by the constructor)
+    junctions: bool = False
+
+    def junction_splits(self, values, result, nlp) -> np.ndarray | None:
+        """Subintervals per interval asked for by the junction criterion (0: none), or None
+        when the option is off or the back end returned no multipliers."""
+        if not self.junctions or result.lam_x is None:
+            return None
+        bounds, where = self._junction_times(values)
+        lam = nlp.unpack(result.lam_x)
+        series: dict[str, list] = {}
+        for b in nlp.var_blocks:
+            if b.name not in where:
+                continue
+            q, t = where[b.name]
+            shape = (t.size, -1)
+            act = active_set(np.asarray(values[b.name], float).reshape(shape), lam[b.name].reshape(shape),
+                             b.lb.reshape(shape), b.ub.reshape(shape))
+            series.setdefault(q, []).append((t, act))
+        if result.lam_g is not None and result.g is not None:
+            lam_g, g = np.asarray(result.lam_g, float), np.asarray(result.g, float)
+            for c in nlp.con_blocks:
+                if c.name not in where:
+                    continue
+                q, t = where[c.name]
+                sl = slice(c.offset, c.offset + c.size)
+                shape = (t.size, -1)
+                act = active_set(g[sl].reshape(shape), lam_g[sl].reshape(shape), c.lb.reshape(shape),
+                                 c.ub.reshape(shape))
+                series.setdefault(q, []).append((t, act))
+        samples = [(np.concatenate([t for t, _ in parts]), np.concatenate([a for _, a in parts]))
+                   for parts in series.values()]
+        flags = junction_intervals(samples, bounds)
+        return junction_pieces(flags, np.diff(bounds) / (bounds[-1] - bounds[0]), self.mesh_tol)
+
     # --- helpers -----------------------------------------------------------------------------
     def _warm_copy(self, values) -> "AdaptiveMesh":
         """A shallow copy that starts from this solution (the caller then sets its mesh)."""
@@ -137,3 +179,61 @@ def finite_or_inf(errors) -> np.ndarray:
     e = np.asarray(errors, float)
     return np.where(np.isfinite(e), e, math.inf)
 
+
+
+# --- the junction criterion (option ``junctions``; docs/adaptive.md, "Junctions and switches") ---
+#: a bound or path constraint counts as active at a point when its multiplier is above this
+#: fraction of the largest multiplier of the same component and above its own slack
+JUNCTION_REL = 1e-3
+#: a junction interval is split until its length is below this factor times sqrt(mesh_tol)
+#: (fraction of the horizon)
+JUNCTION_WIDTH = 1.0
+#: at most this many subintervals per junction interval and refinement
+JUNCTION_PIECES = 4
+
+
+def active_set(values, lams, lb, ub) -> np.ndarray:
+    """(T, n) booleans: where a bound (or g <= ub) holds as active, judged by its multiplier.
+
+    ``values``, ``lams``: (T, n) primal values and multipliers (CasADi's sign convention:
+    lam > 0 on an upper bound, < 0 on a lower one); ``lb``, ``ub``: bounds broadcastable to
+    (T, n). Active: |lam| > JUNCTION_REL * max_T |lam| of that component, and |lam| above
+    the distance to the bound its sign points to (an interior point's multiplier is
+    ~ mu / slack, below the slack once the slack is above sqrt(mu))."""
+    v, lam = np.asarray(values, float), np.asarray(lams, float)
+    lb, ub = np.broadcast_to(lb, v.shape), np.broadcast_to(ub, v.shape)
+    slack = np.where(lam > 0, ub - v, v - lb)
+    slack = np.where(np.isfinite(slack), np.abs(slack), np.inf)
+    big = np.abs(lam).max(axis=0, keepdims=True) if lam.size else lam
+    return (np.abs(lam) > JUNCTION_REL * big) & (np.abs(lam) > slack) & (np.abs(lam) > 0)
+
+
+def junction_intervals(samples, bounds) -> np.ndarray:
+    """Booleans per mesh interval: intervals where the active set changes between consecutive
+    sample times. ``samples``: list of (times (T,), active (T, n)); ``bounds``: the K + 1
+    interval boundaries (same time unit). A change between two consecutive samples flags the
+    interval holding the midpoint of their times."""
+    K = len(bounds) - 1
+    flags = np.zeros(K, bool)
+    for t, act in samples:
+        t, act = np.asarray(t, float), np.asarray(act, bool).reshape(len(t), -1)
+        if t.size < 2:
+            continue
+        order = np.argsort(t, kind="stable")
+        t, act = t[order], act[order]
+        change = (act[1:] != act[:-1]).any(axis=1)
+        mids = 0.5 * (t[1:] + t[:-1])[change]
+        k = np.clip(np.searchsorted(bounds, mids, side="right") - 1, 0, K - 1)
+        flags[k] = True
+    return flags
+
+
+def junction_pieces(flags, widths, mesh_tol: float) -> np.ndarray:
+    """Subintervals per interval the criterion asks for: a flagged interval longer than
+    JUNCTION_WIDTH sqrt(mesh_tol) (fraction of the horizon) into
+    min(ceil(length / that), JUNCTION_PIECES) pieces (at least 2); 0 elsewhere."""
+    w_max = JUNCTION_WIDTH * math.sqrt(mesh_tol)
+    widths = np.asarray(widths, float)
+    need = np.asarray(flags, bool) & (widths > w_max)
+    pieces = np.minimum(np.maximum(np.ceil(widths / w_max), 2), JUNCTION_PIECES).astype(int)
+    return np.where(need, pieces, 0)

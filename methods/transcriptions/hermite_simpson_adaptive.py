@@ -101,17 +101,20 @@ class HermiteSimpsonAdaptive(AdaptiveMesh, HermiteSimpson):
     separated = True
 
     def __init__(self, ocp, N, mesh_tol: float = DEFAULT_MESH_TOL, mesh_max_iter: int = DEFAULT_MESH_MAX_ITER,
-                 max_insert: int = 5, kappa: float = 0.1, control_estimate: bool = True, **options):
+                 max_insert: int = 5, kappa: float = 0.1, control_estimate: bool = True, junctions: bool = False,
+                 **options):
         if options:
             raise ValueError(f"method '{self.name}': unknown options {sorted(options)}; allowed: mesh_tol, "
-                             "mesh_max_iter, max_insert, kappa, control_estimate")
+                             "mesh_max_iter, max_insert, kappa, control_estimate, junctions")
         mesh_tol, kappa = as_number(mesh_tol), as_number(kappa)
         # Simpson's rule always (the node-sum option of hermite_simpson is not offered here); the
         # options recorded are the mesh refinement's
         Transcription.__init__(self, ocp, N, mesh_tol=mesh_tol, mesh_max_iter=mesh_max_iter, max_insert=max_insert,
-                               kappa=kappa, control_estimate=control_estimate)
+                               kappa=kappa, control_estimate=control_estimate,
+                               **({"junctions": True} if check_flag(self.name, "junctions", junctions) else {}))
         self.quadrature_rule = "simpson"
         self.control_estimate = check_flag(self.name, "control_estimate", control_estimate)
+        self.junctions = check_flag(self.name, "junctions", junctions)
         self.mesh_tol, self.mesh_max_iter = check_mesh_options(self.name, mesh_tol, mesh_max_iter)
         if isinstance(max_insert, bool) or not isinstance(max_insert, (int, np.integer)) or max_insert < 1:
             raise ValueError(f"method '{self.name}': max_insert must be an integer >= 1, got {max_insert!r}")
@@ -186,11 +189,18 @@ class HermiteSimpsonAdaptive(AdaptiveMesh, HermiteSimpson):
         return np.minimum(*sides)
 
     # --- refinement -----------------------------------------------------------------------------
-    def refined(self, values, errors) -> "HermiteSimpsonAdaptive":
+    def _junction_times(self, values):
+        t = self.node_times(self._tf_value(values))
+        tm = 0.5 * (t[:-1] + t[1:])  # bounds and path constraints hold at nodes and midpoints
+        return t, {"x": ("x", t), "u": ("u", t), "u_mid": ("u", tm), "path": ("path", t), "path_mid": ("path", tm)}
+
+    def refined(self, values, errors, split=None) -> "HermiteSimpsonAdaptive":
         eta = np.asarray(errors, float)
         r = np.array([order_reduction(th, e, i) if i > 0 else r0
                       for th, e, i, r0 in zip(self._theta, eta, self._inserted, self._r)], int)
         I = points_to_insert(eta, r, self.mesh_tol, self.kappa, self.max_insert, max_total=self.N - 1)
+        if split is not None:  # the junction criterion: at least split - 1 equally spaced new points
+            I = np.maximum(I, np.asarray(split, int) - 1)
         tau = self.mesh_tau()
         pieces = [np.linspace(tau[k], tau[k + 1], I[k] + 2)[:-1] for k in range(tau.size - 1)]
         new_tau = np.concatenate(pieces + [[1.0]])

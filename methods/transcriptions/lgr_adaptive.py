@@ -75,15 +75,27 @@ def initial_mesh(N: int, segments: int) -> list[int]:
     return [base + 1] * extra + [base] * (segments - extra)
 
 
-def ph_refine(bounds, points, errors, tol: float, min_degree: int, max_degree: int):
+def ph_refine(bounds, points, errors, tol: float, min_degree: int, max_degree: int, split=None):
     """One ph refinement (Patterson, Hager & Rao 2014): new (bounds, points) of the mesh.
 
     ``bounds``: K + 1 interval boundaries; ``points``: N_k per interval; ``errors``: e_k.
+    ``split``: subintervals the junction criterion asks for per interval (0: none): such an
+    interval is split into that many (or the ph rule's B_k, if it splits and B_k is larger)
+    equal subintervals of min_degree points.
     """
     new_b, new_n = [float(bounds[0])], []
     for k, (n, e) in enumerate(zip(points, errors)):
         a, b = float(bounds[k]), float(bounds[k + 1])
         n = int(n)
+        if split is not None and split[k] >= 2:
+            B = int(split[k])
+            if e > tol:
+                P = math.ceil(math.log(e / tol) / math.log(n)) if math.isfinite(e) else max_degree
+                if n + P > max_degree:
+                    B = max(B, math.ceil((n + P) / min_degree))
+            new_b.extend(np.linspace(a, b, B + 1)[1:].tolist())
+            new_n.extend([min_degree] * B)
+            continue
         if not e > tol:
             new_b.append(b)
             new_n.append(n)
@@ -111,17 +123,20 @@ class LGRAdaptive(AdaptiveMesh, LGR):
 
     def __init__(self, ocp, N, segments: int | None = None, mesh_tol: float = DEFAULT_MESH_TOL,
                  mesh_max_iter: int = DEFAULT_MESH_MAX_ITER, min_degree: int = 3, max_degree: int = 10,
-                 final_control: str = "extrapolated", control_estimate: bool = True, **options):
+                 final_control: str = "extrapolated", control_estimate: bool = True, junctions: bool = False,
+                 **options):
         if options:
             raise ValueError(f"method '{self.name}': unknown options {sorted(options)}; allowed: segments, "
-                             "mesh_tol, mesh_max_iter, min_degree, max_degree, final_control, control_estimate")
+                             "mesh_tol, mesh_max_iter, min_degree, max_degree, final_control, control_estimate, "
+                             "junctions")
         self.control_estimate = check_flag(self.name, "control_estimate", control_estimate)
+        self.junctions = check_flag(self.name, "junctions", junctions)
         mesh_tol = as_number(mesh_tol)
         if segments is None and isinstance(N, (int, np.integer)):
             segments = max(1, round((int(N) - 1) / INITIAL_POINTS))
         Transcription.__init__(self, ocp, N, segments=segments, mesh_tol=mesh_tol, mesh_max_iter=mesh_max_iter,
                                min_degree=min_degree, max_degree=max_degree, final_control=final_control,
-                               control_estimate=control_estimate)
+                               control_estimate=control_estimate, **({"junctions": True} if check_flag(self.name, "junctions", junctions) else {}))
         self.mesh_tol, self.mesh_max_iter = check_mesh_options(self.name, mesh_tol, mesh_max_iter)
         for key, v in (("segments", segments), ("min_degree", min_degree), ("max_degree", max_degree)):
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (1 if key == "segments" else 2):
@@ -194,9 +209,13 @@ class LGRAdaptive(AdaptiveMesh, LGR):
         return min(out) if out else 0.0
 
     # --- refinement -----------------------------------------------------------------------------
-    def refined(self, values, errors) -> "LGRAdaptive":
+    def _junction_times(self, values):
+        t = self.node_times(values)  # bounds and path constraints hold at every node
+        return self.segment_times(values), {"x": ("x", t), "u": ("u", t), "path": ("path", t)}
+
+    def refined(self, values, errors, split=None) -> "LGRAdaptive":
         bounds, points = ph_refine(self.tau_bounds, self.seg_nc, errors, self.mesh_tol, self.min_degree,
-                                   self.max_degree)
+                                   self.max_degree, split)
         new = self._warm_copy(values)
         new._set_mesh(bounds, points, np.diff(bounds))
         return new
