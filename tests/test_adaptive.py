@@ -34,9 +34,10 @@ from methods.collocation_points import integration_matrix, lgr_points
 from methods.mesh_refinement import refine
 from methods.metrics import compute_metrics
 from methods.problems import known
-from methods.report.adaptive_mesh_sizes import state_error
+from methods.report.adaptive_mesh_sizes import NLP_TOL_FACTOR, IpoptAt, state_error
 from methods.runner import run_cell
 from methods.transcriptions import METHODS
+from methods.transcriptions.adaptive import active_set, junction_intervals, junction_pieces
 from methods.transcriptions.hermite_simpson_adaptive import (order_reduction, points_to_insert,
                                                              predicted_error)
 from methods.transcriptions.lgr_adaptive import initial_mesh, ph_refine
@@ -260,37 +261,39 @@ def test_hypersensitive_long_horizon(method, tol):
 # the dynamics x'' = u, which the methods integrate (nearly) exactly whatever the control, so
 # the ODE residual alone does not see a control that is not yet resolved; the control term of
 # both estimates (the residual under a one-degree-better control: docs/adaptive.md) does, and
-# drives the block move's switch into intervals of ~1e-5. Factors on the tolerance as for the
+# drives the block move's switch into small intervals. Factors on the tolerance as for the
 # hyper-sensitive problem (LGR 1: its estimate is a state error; Hermite-Simpson 10: a local
-# error, summed over the intervals of the switch). Measured state error / tolerance:
-#   block move: lgr_adaptive 1.4e-3 (tol 1e-4) and 0.26 (tol 1e-6); hermite_simpson_adaptive
-#     1.1 (tol 1e-4) and 62 (tol 1e-6: expected to fail, strict). At 1e-6 the switch sits in
-#     intervals of 1.2e-5, but the NLP's control ramps from +1 to -1 over ~1.6e-3 (its node and
-#     midpoint values alternate), which t_f barely sees (cost error 3e-8) and which rounds v's
-#     peak at t = 1 by 1.2e-4: a smooth, resolved ramp, so no mesh estimate flags it.
-#   Bryson-Denham: hermite_simpson_adaptive 8.1 at tol 1e-6 (met: the control term refines
-#     the corners to intervals of ~0.03); expected to fail (strict) elsewhere: lgr_adaptive 24
-#     (tol 1e-4) and 450 (tol 1e-6), hermite_simpson_adaptive 23 (tol 1e-4). The estimates are
-#     met while the control's corner is smoothed: the NLP's control is a smooth polynomial on the
-#     interval holding the corner, consistent with its neighbours, and the corner is where the
-#     state constraint becomes active, an optimality condition no residual of the interpolant
-#     measures. Measured (LGR, 4 points per interval): a mesh point at distance d from each
-#     corner leaves a state error of ~0.5 d (5e-4 at d = 1e-3), and a bracket of width w
-#     around each corner ~0.16 w^2, so the corner must be located to ~tol. Locating it from
-#     the constraint's activity fails: x - l grows like (t - t_corner)^3, so the points within
-#     ~(1e-6 / 3)^(1/3) = 7e-3 of the corner look active at any activity threshold above the
-#     solver's 1e-8. (A derivative-jump indicator that did flag the corners also flagged every
-#     corner once resolved and every smooth layer, and grew the meshes 3-100 fold.)
+# error, summed over the intervals of the switch).
+#
+# The estimates alone (option junctions off) are met on Bryson-Denham while the state error
+# is 24x (lgr_adaptive, tol 1e-4), 450x (lgr_adaptive, 1e-6) and 23x (hermite_simpson_adaptive,
+# 1e-4) the tolerance: on the interval holding a corner the NLP's control is a smooth
+# polynomial consistent with its neighbours, and the corner is where the state constraint
+# becomes active, an optimality condition no residual of the interpolant measures (and the
+# primal distance x - l, growing like (t - t_c)^3, cannot locate it). The junction criterion
+# (option junctions, docs/adaptive.md) reads the active set from the NLP's multipliers
+# instead, and splits the intervals where it changes until they are shorter than
+# sqrt(tol) of the horizon. Measured with it (tol 1e-4 / 1e-6), state error / tolerance:
+# Bryson-Denham lgr_adaptive 0.12 / 0.76, hermite_simpson_adaptive 0.06 / 0.52; block move
+# lgr_adaptive 5e-5 / 5e-5, hermite_simpson_adaptive 1.05 / 2.1.
+#
+# NLP tolerance. At 'tight' (IPOPT tol 1e-8) IPOPT's barrier leaves a variable on an active
+# bound at a slack of mu / lambda, and a node's multiplier lambda shrinks with its quadrature
+# weight on a refined mesh (measured: x 1e-7-1e-6 below its bound along Bryson-Denham's arc,
+# u off +-1 over ~1e-3 around the block move's switch, where lambda -> 0), a state error of
+# 2e-5 / 6e-5 above the mesh tolerance 1e-6 that no mesh can remove. So the closed-form tests
+# solve every NLP with IPOPT's tol and constr_viol_tol at NLP_TOL_FACTOR = 1e-5 times the mesh
+# tolerance (at 1e-12 IPOPT stops on the block move with Search_Direction_Becomes_Too_Small).
+# With it, the block move's Hermite-Simpson case at 1e-6 (62x at 'tight') is met with the
+# criterion off as well: that miss was the solver's, not the mesh's.
 CORNER_N0 = {("bryson_denham", "lgr_adaptive"): 10, ("bryson_denham", "hermite_simpson_adaptive"): 11,
              ("min_time_block_move", "lgr_adaptive"): 13, ("min_time_block_move", "hermite_simpson_adaptive"): 12}
 CORNER_FACTOR = HYPER_FACTOR
-BLIND = {("bryson_denham", "lgr_adaptive", 1e-4), ("bryson_denham", "lgr_adaptive", 1e-6),
-         ("bryson_denham", "hermite_simpson_adaptive", 1e-4), ("min_time_block_move", "hermite_simpson_adaptive", 1e-6)}
-CORNER_CASES = [pytest.param(key, method, tol, marks=pytest.mark.xfail(
-    strict=True, reason="the estimates do not see an optimality error: a corner of u at a state-constraint "
-    "junction, or Hermite-Simpson's resolved ramp at the switch"))
-    if (key, method, tol) in BLIND else (key, method, tol)
-    for key in ("bryson_denham", "min_time_block_move") for method in ADAPTIVE for tol in (1e-4, 1e-6)]
+CORNER_CASES = [(key, method, tol) for key in ("bryson_denham", "min_time_block_move") for method in ADAPTIVE
+                for tol in (1e-4, 1e-6)]
+#: the cases the published estimates (junctions off) miss, and the measured state error / tolerance
+MISSED = {("bryson_denham", "lgr_adaptive", 1e-4): 24, ("bryson_denham", "lgr_adaptive", 1e-6): 450,
+          ("bryson_denham", "hermite_simpson_adaptive", 1e-4): 23}
 
 
 def corner_problem(key):
@@ -299,9 +302,10 @@ def corner_problem(key):
     return known.min_time_block_move(), known.min_time_block_move_optimum()
 
 
-def corner_solve(key, method, tol):
+def corner_solve(key, method, tol, solver=SOLVER, **options):
     ocp, (J_star, x_star, _) = corner_problem(key)
-    ref, traj = adaptive_solve(ocp, method, CORNER_N0[key, method], tol)
+    ref = refine(METHODS[method](ocp, CORNER_N0[key, method], mesh_tol=tol, **options), solver, "tight")
+    traj = ref.transcription.trajectory(ref.prepared.nlp.unpack(ref.result.w))
     # the block move: compare on the common horizon [0, min(t_f, t_f*)]
     err = state_error(traj, x_star, t_end=min(traj.tf, J_star))
     return ocp, ref, traj, err, abs(ref.result.cost - J_star) / (1 + J_star)
@@ -328,9 +332,71 @@ def test_corners_and_switches_estimate_is_met(key, method, tol):
 
 @pytest.mark.parametrize("key, method, tol", CORNER_CASES)
 def test_corners_and_switches_against_the_closed_form(key, method, tol):
-    _, ref, _, err, J_err = corner_solve(key, method, tol)
+    """With the junction criterion on, and the NLP solved to NLP_TOL_FACTOR * tol."""
+    _, ref, _, err, J_err = corner_solve(key, method, tol, solver=IpoptAt(NLP_TOL_FACTOR * tol), junctions=True)
+    print(f"\n{key} {method} tol {tol:g}: N = {[h['N'] for h in ref.history]}, junction splits "
+          f"{[h['junction_splits'] for h in ref.history]}, state error {err:.1e} ({err / tol:.2g} tol)")
+    assert ref.result.converged and ref.mesh_converged and ref.stop == "tolerance"
+    assert ref.history[-1]["error_max"] <= tol and ref.history[-1]["junction_splits"] == 0
     assert err <= CORNER_FACTOR[method] * tol
     assert J_err <= tol
+
+
+@pytest.mark.parametrize("key, method, tol", sorted(MISSED))
+def test_published_estimates_miss_the_corners(key, method, tol):
+    """Junction criterion off (the published ph estimate / Betts' estimate, with the control
+    term), the same NLP tolerance: the estimate is met, the closed form is not (measured 23-450x
+    the tolerance), so the miss is the mesh's and the criterion is what resolves it."""
+    _, ref, _, err, _ = corner_solve(key, method, tol, solver=IpoptAt(NLP_TOL_FACTOR * tol))
+    assert ref.mesh_converged and ref.history[-1]["error_max"] <= tol
+    assert all(h["junction_splits"] is None for h in ref.history)
+    assert err > 2 * CORNER_FACTOR[method] * tol
+    assert err / tol == pytest.approx(MISSED[key, method, tol], rel=0.5)
+
+
+def test_block_move_switch_needs_the_nlp_tolerance():
+    """hermite_simpson_adaptive on the block move at tol 1e-6, criterion off: at 'tight' the
+    NLP's barrier keeps u off its bounds around the switch (measured 62x the tolerance); at
+    NLP_TOL_FACTOR * tol the same method meets it (measured 2.1x, factor 10)."""
+    key, method, tol = "min_time_block_move", "hermite_simpson_adaptive", 1e-6
+    assert corner_solve(key, method, tol)[3] > 20 * tol
+    assert corner_solve(key, method, tol, solver=IpoptAt(NLP_TOL_FACTOR * tol))[3] <= CORNER_FACTOR[method] * tol
+
+
+def test_junction_detection_from_multipliers():
+    """active_set, junction_intervals and junction_pieces on hand-made cases."""
+    # an upper bound 1 active at points 2-3 (multiplier 5, 2; slack ~0), an interior point
+    # near the bound (slack 1e-6, multiplier mu / slack = 1e-3 > its slack but < 1e-3 * 5 of the
+    # largest), a far one (slack 0.5, multiplier 2e-9), a lower bound 0 active at point 5
+    v = np.array([[0.5], [1 - 1e-6], [1.0], [1.0], [0.9], [0.0]])
+    lam = np.array([[2e-9], [1e-3], [5.0], [2.0], [1e-8], [-3.0]])
+    act = active_set(v, lam, 0.0, 1.0)
+    assert act[:, 0].tolist() == [False, False, True, True, False, True]
+    assert not active_set(v, np.zeros_like(v), 0.0, 1.0).any()  # no multipliers: nothing active
+    # changes between t = 0.1|0.2 (interval [0, 0.25)) and 0.3|0.4, 0.4|0.5 (interval [0.25, 0.5))
+    t = np.array([0.0, 0.1, 0.2, 0.3, 0.4, 0.5])
+    flags = junction_intervals([(t, act)], np.array([0.0, 0.25, 0.5, 1.0]))
+    assert flags.tolist() == [True, True, False]
+    # tol 1e-4: length limit sqrt(1e-4) = 0.01; 0.25 -> min(25, 4) pieces; 0.015 -> 2; 0.005 -> none
+    assert junction_pieces([True, True, True, False], [0.25, 0.015, 0.005, 0.5], 1e-4).tolist() == [4, 2, 0, 0]
+
+
+@pytest.mark.parametrize("method", ADAPTIVE)
+def test_junction_criterion_is_inert_without_active_bounds(method):
+    """The hyper-sensitive problem has no bounds: the criterion on gives the same meshes."""
+    ocp = known.hypersensitive(HYPER_TF)
+    off = refine(METHODS[method](ocp, HYPER_N0[method], mesh_tol=1e-4), SOLVER, "tight")
+    on = refine(METHODS[method](ocp, HYPER_N0[method], mesh_tol=1e-4, junctions=True), SOLVER, "tight")
+    assert [h["N"] for h in on.history] == [h["N"] for h in off.history]
+    assert all(h["junction_splits"] == 0 for h in on.history)
+    assert all(h["junction_splits"] is None for h in off.history)
+
+
+def test_junction_criterion_is_skipped_without_multipliers():
+    """scipy_slsqp returns no multipliers: the criterion cannot judge and is skipped."""
+    tr = METHODS["lgr_adaptive"](known.bryson_denham(), 10, mesh_tol=1e-3, mesh_max_iter=0, junctions=True)
+    ref = refine(tr, get_solver("scipy_slsqp"), "tight")
+    assert ref.result.lam_x is None and ref.history[0]["junction_splits"] is None
 
 
 # --- the runner --------------------------------------------------------------------------------
@@ -429,6 +495,7 @@ def test_cli_solves_an_adaptive_cell_and_rejects_bad_mesh_options(tmp_path):
     assert arr["mesh_iteration"].max() == rec["mesh_iterations"] - 1
     for bad, word in ((["--method", "lgr_adaptive", "--option", "mesh_tol=2"], "mesh_tol"),
                       (["--method", "lgr_adaptive", "--option", "min_degree=1"], "min_degree"),
+                      (["--method", "hermite_simpson_adaptive", "--option", "junctions=maybe"], "junctions"),
                       (["--method", "hermite_simpson_adaptive", "--segments", "3"], "segments")):
         proc = subprocess.run(base + bad + ["--out", str(tmp_path / "bad.json")], capture_output=True, text=True,
                               timeout=300)
