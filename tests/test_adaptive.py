@@ -347,7 +347,7 @@ def test_published_estimates_miss_the_corners(key, method, tol):
     """Junction criterion off (the published ph estimate / Betts' estimate, with the control
     term), the same NLP tolerance: the estimate is met, the closed form is not (measured 23-450x
     the tolerance), so the miss is the mesh's and the criterion is what resolves it."""
-    _, ref, _, err, _ = corner_solve(key, method, tol, solver=IpoptAt(NLP_TOL_FACTOR * tol))
+    _, ref, _, err, _ = corner_solve(key, method, tol, solver=IpoptAt(NLP_TOL_FACTOR * tol), junctions=False)
     assert ref.mesh_converged and ref.history[-1]["error_max"] <= tol
     assert all(h["junction_splits"] is None for h in ref.history)
     assert err > 2 * CORNER_FACTOR[method] * tol
@@ -359,8 +359,9 @@ def test_block_move_switch_needs_the_nlp_tolerance():
     NLP's barrier keeps u off its bounds around the switch (measured 62x the tolerance); at
     NLP_TOL_FACTOR * tol the same method meets it (measured 2.1x, factor 10)."""
     key, method, tol = "min_time_block_move", "hermite_simpson_adaptive", 1e-6
-    assert corner_solve(key, method, tol)[3] > 20 * tol
-    assert corner_solve(key, method, tol, solver=IpoptAt(NLP_TOL_FACTOR * tol))[3] <= CORNER_FACTOR[method] * tol
+    assert corner_solve(key, method, tol, junctions=False)[3] > 20 * tol
+    assert corner_solve(key, method, tol, solver=IpoptAt(NLP_TOL_FACTOR * tol), junctions=False)[3] <= \
+        CORNER_FACTOR[method] * tol
 
 
 def test_junction_detection_from_multipliers():
@@ -385,7 +386,7 @@ def test_junction_detection_from_multipliers():
 def test_junction_criterion_is_inert_without_active_bounds(method):
     """The hyper-sensitive problem has no bounds: the criterion on gives the same meshes."""
     ocp = known.hypersensitive(HYPER_TF)
-    off = refine(METHODS[method](ocp, HYPER_N0[method], mesh_tol=1e-4), SOLVER, "tight")
+    off = refine(METHODS[method](ocp, HYPER_N0[method], mesh_tol=1e-4, junctions=False), SOLVER, "tight")
     on = refine(METHODS[method](ocp, HYPER_N0[method], mesh_tol=1e-4, junctions=True), SOLVER, "tight")
     assert [h["N"] for h in on.history] == [h["N"] for h in off.history]
     assert all(h["junction_splits"] == 0 for h in on.history)

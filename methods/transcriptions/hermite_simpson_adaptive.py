@@ -101,20 +101,20 @@ class HermiteSimpsonAdaptive(AdaptiveMesh, HermiteSimpson):
     separated = True
 
     def __init__(self, ocp, N, mesh_tol: float = DEFAULT_MESH_TOL, mesh_max_iter: int = DEFAULT_MESH_MAX_ITER,
-                 max_insert: int = 5, kappa: float = 0.1, control_estimate: bool = True, junctions: bool = False,
+                 max_insert: int = 5, kappa: float = 0.1, control_estimate: bool = True, junctions: bool = True,
                  **options):
         if options:
             raise ValueError(f"method '{self.name}': unknown options {sorted(options)}; allowed: mesh_tol, "
                              "mesh_max_iter, max_insert, kappa, control_estimate, junctions")
         mesh_tol, kappa = as_number(mesh_tol), as_number(kappa)
+        self.junctions = check_flag(self.name, "junctions", junctions)
         # Simpson's rule always (the node-sum option of hermite_simpson is not offered here); the
         # options recorded are the mesh refinement's
         Transcription.__init__(self, ocp, N, mesh_tol=mesh_tol, mesh_max_iter=mesh_max_iter, max_insert=max_insert,
                                kappa=kappa, control_estimate=control_estimate,
-                               **({"junctions": True} if check_flag(self.name, "junctions", junctions) else {}))
+                               junctions=self.junctions)
         self.quadrature_rule = "simpson"
         self.control_estimate = check_flag(self.name, "control_estimate", control_estimate)
-        self.junctions = check_flag(self.name, "junctions", junctions)
         self.mesh_tol, self.mesh_max_iter = check_mesh_options(self.name, mesh_tol, mesh_max_iter)
         if isinstance(max_insert, bool) or not isinstance(max_insert, (int, np.integer)) or max_insert < 1:
             raise ValueError(f"method '{self.name}': max_insert must be an integer >= 1, got {max_insert!r}")

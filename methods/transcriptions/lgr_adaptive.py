@@ -136,7 +136,7 @@ class LGRAdaptive(AdaptiveMesh, LGR):
             segments = max(1, round((int(N) - 1) / INITIAL_POINTS))
         Transcription.__init__(self, ocp, N, segments=segments, mesh_tol=mesh_tol, mesh_max_iter=mesh_max_iter,
                                min_degree=min_degree, max_degree=max_degree, final_control=final_control,
-                               control_estimate=control_estimate, **({"junctions": True} if check_flag(self.name, "junctions", junctions) else {}))
+                               control_estimate=control_estimate, junctions=self.junctions)
         self.mesh_tol, self.mesh_max_iter = check_mesh_options(self.name, mesh_tol, mesh_max_iter)
         for key, v in (("segments", segments), ("min_degree", min_degree), ("max_degree", max_degree)):
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (1 if key == "segments" else 2):
