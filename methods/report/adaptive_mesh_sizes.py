@@ -18,7 +18,10 @@ The same for Bryson-Denham and the block move with the junction criterion on (op
 ``tol`` and ``constr_viol_tol`` at ``NLP_TOL_FACTOR`` times the mesh tolerance: at 'tight'
 (1e-8) IPOPT's barrier leaves a bound-constrained state or control off its bound by
 mu / lambda, which reaches 1e-6-1e-5 of the state on refined meshes (each node's multiplier
-shrinks with its quadrature weight), above a mesh tolerance of 1e-6.
+shrinks with its quadrature weight), above a mesh tolerance of 1e-6. The uniform meshes
+are solved at ``UNIFORM_NLP_TOL`` = 1e-12: on Bryson-Denham a uniform mesh's error falls
+like 1 / S^2 down to that barrier floor (S = 160 segments: 1.4e-5 at IPOPT tol 1e-9, 5.9e-6
+at 1e-12), which would otherwise make the uniform meshes look worse than they are.
 
 The state error is max_t max_i |x_i(t) - x*_i(t)| / (1 + max_t |x*_i|) on 20001 points (the
 minimum-time problem: on [0, min(t_f, t_f*)]).
@@ -53,6 +56,8 @@ FIXED = {"lgr_adaptive": "lgr", "hermite_simpson_adaptive": "hermite_simpson"}
 TOLS = (1e-4, 1e-6)
 #: with the junction criterion: IPOPT's tolerances at this factor times the mesh tolerance
 NLP_TOL_FACTOR = 1e-5
+#: with the junction criterion: IPOPT's tolerances for the uniform meshes
+UNIFORM_NLP_TOL = 1e-12
 
 
 class IpoptAt(CasadiIpopt):
@@ -129,7 +134,8 @@ def rows(junctions: bool = False):
                 ref = refine(METHODS[method](make(), N0, mesh_tol=tol, **options), solver, "tight")
                 tr = ref.transcription
                 err = _err(key, tr.trajectory(ref.prepared.nlp.unpack(ref.result.w)), closed())
-                Nu, eu = smallest_uniform(key, FIXED[method], err, solver=solver)
+                Nu, eu = smallest_uniform(key, FIXED[method], err,
+                                          solver=IpoptAt(UNIFORM_NLP_TOL) if junctions else None)
                 yield {"problem": key, "method": method, "mesh_tol": tol, "N0": N0,
                        "meshes": len(ref.history), "N_final": tr.N, "intervals": tr.n_intervals,
                        "estimate": ref.history[-1]["error_max"], "state_error": err,
