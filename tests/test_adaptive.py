@@ -14,8 +14,9 @@
    estimates; and the relative cost error |J - J*| / (1 + |J*|).
 4. The runner: an adaptive record has its mesh fields and its mesh history.
 
-Solves use CasADi + IPOPT with the 'tight' tolerances (1e-8), far below every mesh
-tolerance here.
+Solves use CasADi + IPOPT with the 'tight' tolerances (1e-8); the closed-form tests of the
+corner problems at 1e-5 times the mesh tolerance (IPOPT's barrier error at an active bound
+is above a mesh tolerance of 1e-6 at 'tight': the comment above CORNER_N0).
 """
 
 from __future__ import annotations

@@ -8,7 +8,10 @@ method on a mesh of its own, plus three things the mesh-refinement loop
 - ``refined(values, errors)``: a new transcription on the refined mesh, warm-started from
   this solution (``warm``);
 - ``mesh_table(values)``: the mesh as the record's history stores it (interval bounds in
-  seconds, points per interval, polynomial degree).
+  seconds, points per interval, polynomial degree);
+- with the option ``junctions``: ``junction_splits(values, result, nlp)`` (here, from the
+  method's ``_junction_times``), the subintervals the junction criterion asks for, which
+  ``refined(values, errors, split=...)`` applies.
 
 Built and solved once, without the loop, it is the fixed-mesh method on its initial mesh
 (the registry's tests solve it that way).

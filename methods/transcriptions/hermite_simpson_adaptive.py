@@ -42,7 +42,12 @@ Options and their defaults:
 - ``kappa = 0.1``: the predicted error is driven this far below the tolerance, so that one
   refinement usually suffices where the error model holds (our choice).
 - ``control_estimate = True``: the control term above (our addition; off gives Betts'
-  estimate alone).
+  estimate alone);
+- ``junctions = True``: the junction criterion (methods/transcriptions/adaptive.py,
+  docs/adaptive.md): intervals where the active set of the bounds and path constraints
+  changes, judged by the NLP's multipliers, get new points until shorter than
+  sqrt(mesh_tol) of the horizon. Our addition, on by default by measurement (docs/adaptive.md);
+  skipped with a back end that returns no multipliers (scipy_slsqp).
 """
 
 from __future__ import annotations

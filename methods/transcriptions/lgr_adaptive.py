@@ -50,7 +50,11 @@ Options and their defaults:
   ``mesh.colpointsmax`` (collocation points per interval);
 - ``segments``: initial intervals (above); ``final_control``: as for ``lgr``;
 - ``control_estimate = True``: the control term above (our addition; off gives the ph
-  estimate as published).
+  estimate as published);
+- ``junctions = False``: the junction criterion (methods/transcriptions/adaptive.py,
+  docs/adaptive.md): intervals where the active set of the bounds and path constraints
+  changes, judged by the NLP's multipliers, are split until shorter than sqrt(mesh_tol) of
+  the horizon. Off by default: GPOPS-II's published ph method has no such criterion.
 """
 
 from __future__ import annotations
