@@ -7,8 +7,8 @@ it, estimate the error on every interval (``transcription.mesh_errors``), and, w
 largest estimate is above ``transcription.mesh_tol`` (or, with the option ``junctions``,
 an interval where the active set of the bounds and path constraints changes is still longer
 than the criterion allows: docs/adaptive.md, "Junctions and switches") and fewer than
-``mesh_max_iter`` refinements were made, refine the mesh (``transcription.refined``, warm-started from the
-solution) and repeat. The loop also stops when a solve does not converge (its solution is
+``mesh_max_iter`` refinements were made, refine the mesh (``transcription.refined``,
+warm-started from the solution) and repeat. The loop also stops when a solve does not converge (its solution is
 no basis for a refinement), and before a refined mesh above the solver's node cap (the
 sweep's ``node_caps``, the CLI's ``--max-nodes``): the cap bounds every mesh a cell solves.
 

@@ -94,6 +94,14 @@ def test_ph_rule():
     np.testing.assert_allclose(b, [0, 0.25, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8125, 0.875, 0.9375, 1.0])
     assert n.tolist() == [4, 7, 3, 3, 3, 3, 3, 3, 3, 3, 3]
     assert initial_mesh(10, 2) == [5, 4] and initial_mesh(41, 10) == [4] * 10
+    # the junction criterion's split: 3 pieces of min_degree points on a met interval; on
+    # e = 1, N = 4 the ph rule's B = ceil((4 + ceil(4 / log10 4)) / 3) = 4 beats split = 2
+    b, n = ph_refine([0.0, 0.5, 1.0], [4, 4], [5e-5, 5e-5], 1e-4, 3, 10, split=[3, 0])
+    np.testing.assert_allclose(b, [0, 1 / 6, 1 / 3, 0.5, 1.0])
+    assert n.tolist() == [3, 3, 3, 4]
+    b, n = ph_refine([0.0, 0.5, 1.0], [4, 4], [1.0, 5e-5], 1e-4, 3, 10, split=[2, 0])
+    np.testing.assert_allclose(b, [0, 0.125, 0.25, 0.375, 0.5, 1.0])
+    assert n.tolist() == [3, 3, 3, 3, 4]
 
 
 def test_betts_point_insertion_and_order_reduction():
