@@ -14,6 +14,9 @@ class CasadiPrepared(Prepared):
         self.nlp = nlp
         prob = nlp.problem()
         opts = {"ipopt": {**IPOPT_COMMON, **options}, "print_time": False, "record_time": True, "error_on_fail": False}
+        # derivatives built block by block where the transcription declared its structure
+        # (nlp.structure); else nlpsol differentiates the whole problem
+        opts.update(nlp.structured_derivatives() or {})
         self.solver = ca.nlpsol("solver", "ipopt", prob, opts)
         # IPOPT reports f and g at its last iterate; honor_original_bounds then moves x back
         # inside the bounds (~1e-8). Evaluate both at the x returned, as the Pyomo back end does.

@@ -11,6 +11,8 @@ the code as it is, on the same machine in the same run, and checked to give the 
   Same variables, constraints and cost (checked by ``same_nlp``).
 - ``CasadiPreparedOptions``: ``casadi_ipopt``'s prepared NLP with extra ``nlpsol`` options
   (``jit``/``compiler``/``jit_options``, ``cse`` ...).
+- ``CasadiPreparedScaled``: the same NLP in variables and constraints scaled from their bounds
+  and magnitudes (GPOPS-II style); same optimum in the original variables.
 - (adopted) naming Pyomo's elementary functions is now the project's default
   (``PyomoNLP(named_elementary=True)``); the breakdown measures ``named_elementary=False``.
 """
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..backends.base import IPOPT_COMMON
 from ..backends.casadi_ipopt import CasadiPrepared
 from ..nlp import object_array
 from ..transcriptions.hermite_simpson import HermiteSimpson, HermiteSimpsonCompressed
@@ -52,6 +55,59 @@ class CasadiPreparedOptions(CasadiPrepared):
             super().__init__(nlp, options)
         finally:
             ca.nlpsol = real
+
+
+# --- CasADi: variables and constraints scaled from their bounds and magnitudes -------------
+class CasadiPreparedScaled(CasadiPrepared):
+    """``casadi_ipopt``'s NLP in scaled variables, as GPOPS-II scales it automatically.
+
+    Variables: w = d * v + c with, for a variable bounded on both sides, d = ub - lb and
+    c = (ub + lb) / 2 (so v lies in [-1/2, 1/2]); otherwise d = max(1, |w0|) from the initial
+    guess and c = 0. Constraints: each row g_i divided by the norm of its gradient in the scaled
+    variables at the initial guess (1 where that norm is 0); the cost divided by the norm of
+    its gradient there. The optimum in w is that of the original NLP (a change of variables and
+    positive row factors); ``solve`` maps the solution back and evaluates f and g at w, as
+    ``CasadiPrepared`` does. ``ipopt_extra``: IPOPT options on top (e.g.
+    ``nlp_scaling_method = none``, so that IPOPT's own gradient scaling does not act again).
+    """
+
+    def __init__(self, nlp, options: dict, ipopt_extra: dict | None = None):
+        import casadi as ca
+
+        self.nlp = nlp
+        prob = nlp.problem()
+        lbx, ubx, x0 = nlp.bounds()
+        lbg, ubg = nlp.constraint_bounds()
+        both = np.isfinite(lbx) & np.isfinite(ubx) & (ubx > lbx)
+        d = np.where(both, ubx - lbx, np.maximum(1.0, np.abs(x0)))
+        c = np.where(both, 0.5 * (np.where(both, ubx, 0.0) + np.where(both, lbx, 0.0)), 0.0)
+        fg = ca.Function("fg", [prob["x"]], [prob["f"], prob["g"]])
+        v = ca.SX.sym("v", prob["x"].numel())
+        f_v, g_v = fg(d * v + c)
+        v0 = (x0 - c) / d
+        J = ca.Function("J", [v], [ca.gradient(f_v, v), ca.jacobian(g_v, v)])
+        gf, jg = J(v0)
+        sf = float(np.linalg.norm(np.asarray(gf).ravel())) or 1.0
+        rows = np.sqrt(np.asarray(ca.sum2(jg ** 2)).ravel())
+        sg = np.where(rows > 0, rows, 1.0)
+        self._d, self._c, self._sg = d, c, sg
+        opts = {"ipopt": {**IPOPT_COMMON, **options, **(ipopt_extra or {})}, "print_time": False,
+                "record_time": True, "error_on_fail": False}
+        self.solver = ca.nlpsol("solver", "ipopt", {"x": v, "f": f_v / sf, "g": g_v / sg}, opts)
+        self.fg = fg
+        self.lbx, self.ubx, self.x0 = (lbx - c) / d, (ubx - c) / d, v0
+        self.lbg, self.ubg = lbg / sg, ubg / sg
+
+    def solve(self):
+        from ..backends.base import SolveResult
+
+        sol = self.solver(x0=self.x0, lbx=self.lbx, ubx=self.ubx, lbg=self.lbg, ubg=self.ubg)
+        st = self.solver.stats()
+        w = self._d * np.asarray(sol["x"]).ravel() + self._c
+        f, g = self.fg(w)
+        return SolveResult(w=w, cost=float(f), g=np.asarray(g).ravel(), status=str(st.get("return_status")),
+                           converged=bool(st.get("success", False)), iterations=int(st.get("iter_count", -1)),
+                           solver_time_s=float(st.get("t_wall_total", np.nan)))
 
 
 #: the nlpsol option sets the breakdown compares: name -> (extra nlpsol options, cse_problem)
@@ -182,4 +238,4 @@ def same_nlp(nlp_a, nlp_b, points: int = 2, seed: int = 0, rtol: float = 1e-10) 
     return worst
 
 
-__all__ = ["CASADI_OPTION_SETS", "CasadiPreparedOptions", "HermiteSimpsonCompressedLifted", "HermiteSimpsonLifted", "same_nlp"]
+__all__ = ["CASADI_OPTION_SETS", "CasadiPreparedOptions", "CasadiPreparedScaled", "HermiteSimpsonCompressedLifted", "HermiteSimpsonLifted", "same_nlp"]

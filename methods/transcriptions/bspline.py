@@ -190,13 +190,12 @@ class BSplineCollocation(Transcription):
     vectorised = True
 
     def _mapper(self, nlp):
-        """The lifted function (``nlp.lift``, as before) applied to every point: mapped by the back
-        end (``nlp.lift_map``), or (``vectorised = False``) called point by point."""
+        """The one-point function applied to every point: mapped by the back end
+        (``nlp.lift_map``), or (``vectorised = False``) lifted (``nlp.lift``) and called point by point."""
         def mapper(fn, sizes, n_out, shared=()):
-            lifted = nlp.lift(fn, sizes, n_out)
-            if self.vectorised:
-                return nlp.lift_map(lifted, sizes, n_out, shared)
-            return NLP.lift_map(nlp, lifted, sizes, n_out, shared)
+            if self.vectorised:  # traced once, by the back end's lift_map
+                return nlp.lift_map(fn, sizes, n_out, shared)
+            return NLP.lift_map(nlp, nlp.lift(fn, sizes, n_out), sizes, n_out, shared)
 
         return mapper
 
@@ -228,8 +227,12 @@ class BSplineCollocation(Transcription):
         defect = mapper(defect_at, (kx, kx, ku, kx * nx, ku * nu, 1, 1), nx, (6,))
         jx, ju = window(self.B_c, kx), window(self.Bu_c, ku)
         tc = ocp.t0 + self.tau_c * span
-        nlp.constrain("defects", defect(_rows(self.B_c, jx, kx), _rows(self.dB_c, jx, kx), _rows(self.Bu_c, ju, ku),
-                                        _coef_rows(Cx, jx, kx), _coef_rows(Cu, ju, ku), tc, span))
+        args = (_rows(self.B_c, jx, kx), _rows(self.dB_c, jx, kx), _rows(self.Bu_c, ju, ku),
+                _coef_rows(Cx, jx, kx), _coef_rows(Cu, ju, ku), tc, span)
+        nlp.constrain("defects", defect(*args))
+        # each defect row is one mapped function of a window of coefficients: a back end may
+        # differentiate it row by row (CasADi: ``CasadiNLP.structured_derivatives``)
+        nlp.structure("defects", defect, args)
         self._boundary_conditions(nlp, Cx[0], Cx[-1])
 
         # state bounds and path constraints at the collocation points and both end points
@@ -262,11 +265,14 @@ class BSplineCollocation(Transcription):
             lagrange = mapper(lagrange_at, (kx, ku, ku, kx * nx, ku * nu, 1, 1), 1, (6,))
             jx, ju = window(self.B_q, kx), window(self.Bu_q, ku)
             tq = ocp.t0 + self.tau_q * span
-            Ls = lagrange(_rows(self.B_q, jx, kx), _rows(self.Bu_q, ju, ku), _rows(self.dBu_q, ju, ku),
-                          _coef_rows(Cx, jx, kx), _coef_rows(Cu, ju, ku), tq, span)[:, 0]
+            args = (_rows(self.B_q, jx, kx), _rows(self.Bu_q, ju, ku), _rows(self.dBu_q, ju, ku),
+                    _coef_rows(Cx, jx, kx), _coef_rows(Cu, ju, ku), tq, span)
+            Ls = lagrange(*args)[:, 0]
             J = 0.0
             for i in range(self.tau_q.size):
                 J = J + span * self.w_q[i] * Ls[i]
+            if ocp.mayer is None and not free:  # the objective is exactly this weighted sum
+                nlp.structure("objective", lagrange, args, weights=span * self.w_q)
         self._objective(nlp, J, span, Cx[-1])
 
     # --- solutions --------------------------------------------------------------------
