@@ -81,6 +81,9 @@ class NLP:
 
     #: math namespace for the back end's expressions (``methods.mathops``)
     ops = None
+    #: True where ``lift_map`` compiles its function itself (CasADi), so that lifting it first
+    #: (``lift``) would only trace it twice
+    lift_map_compiles = False
 
     def __init__(self):
         self.var_blocks: list[VarBlock] = []
@@ -172,6 +175,14 @@ class NLP:
             return out
 
         return call
+
+    def weighted_sum(self, weights, exprs):
+        """sum_k weights[k] * exprs[k] (numeric weights), summed left to right from 0.0; a back end
+        may build it in one operation (CasADi does), the same sum."""
+        J = 0.0
+        for w, e in zip(weights, exprs):
+            J = J + w * e
+        return J
 
     def structure(self, block: str, mapped, args, weights=None) -> None:
         """Declare that a constraint block, or the objective, is made of one ``lift_map`` call.

@@ -96,3 +96,67 @@ def test_same_optimum(solver, method):
     assert res[0].converged and res[1].converged
     assert res[0].cost == pytest.approx(res[1].cost, rel=1e-10)
     assert res[0].iterations == res[1].iterations
+
+
+# --- B-spline: derivatives built block by block (CasadiNLP.structured_derivatives) ----------
+def own_derivatives(nlp):
+    """CasADi's own derivatives of the whole problem: what nlpsol builds without the structure."""
+    p = nlp.problem()
+    x, f, g = p["x"], p["f"], p["g"]
+    lam_f, lam_g = ca.SX.sym("lf"), ca.SX.sym("lg", g.numel())
+    H = ca.triu(ca.hessian(lam_f * f + ca.dot(lam_g, g), x)[0])
+    return ca.Function("own", [x, lam_f, lam_g], [f, ca.gradient(f, x), g, ca.jacobian(g, x), H])
+
+
+STRUCTURED = ([("bspline", p, {}, False) for p in ("cdpr_J1", "cdpr_J2", "path")]
+              + [("bspline", "cdpr_J2", {"degree": 3, "control_space": "derivative"}, False)]
+              + [(m, p, {}, False) for m in ("hermite_simpson", "hermite_simpson_compressed")
+                 for p in ("cdpr_J1", "cdpr_J2", "path")]
+              + [("hermite_simpson", "cdpr_J1", {"quadrature": "nodes"}, False),
+                 ("hermite_simpson_adaptive", "cdpr_J2", {}, True)])
+
+
+@pytest.mark.parametrize("method,problem,options,nonuniform", STRUCTURED)
+def test_structured_derivatives_are_casadis_own(method, problem, options, nonuniform):
+    """grad f, the Jacobian of g and the upper triangle of the Hessian of the Lagrangian, built
+    block by block, equal CasADi's derivatives of the whole problem at two random points with
+    random multipliers (round-off only: the same terms summed in another order)."""
+    nlp = CasadiNLP()
+    t = METHODS[method](PROBLEMS[problem](), 9, **options)
+    if nonuniform:  # a refined mesh of the adaptive method: unequal steps
+        t._tau = np.sort(np.concatenate([[0.0, 1.0], np.random.default_rng(3).uniform(0.05, 0.95, 7)]))
+    t.build(nlp)
+    d = nlp.structured_derivatives()
+    assert d is not None and {"grad_f", "jac_g", "hess_lag"} <= set(d)
+    own = own_derivatives(nlp)
+    rng = np.random.default_rng(5)
+    for w in points(nlp.bounds()[2], 4):
+        lam_f, lam_g = rng.uniform(0.5, 2.0), rng.standard_normal(nlp.n_con)
+        f, grad, g, jac, hess = (np.asarray(ca.densify(v)) for v in own(w, lam_f, lam_g))
+        ours = [*d["grad_f"](w, []), *d["jac_g"](w, []), d["hess_lag"](w, [], lam_f, lam_g)]
+        for a, b in zip((np.asarray(ca.densify(v)) for v in ours), (f, grad, g, jac, hess)):
+            assert a.shape == b.shape
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(b).max()))
+
+
+@pytest.mark.parametrize("method", ["bspline", "hermite_simpson"])
+def test_structure_declined_for_a_free_final_time(method):
+    """The free final time enters every point through the span (not a window of variables):
+    no structured derivatives, nlpsol differentiates the whole problem."""
+    nlp = CasadiNLP()
+    METHODS[method](PROBLEMS["free_tf"](), 8).build(nlp)
+    assert nlp.structured_derivatives() is None
+
+
+def test_assemble_sums_duplicates():
+    """Overlapping windows: entries at the same (row, col) are summed (as scipy's COO does)."""
+    from methods.backends.casadi_nlp import _assemble
+
+    rng = np.random.default_rng(0)
+    rows, cols, vals = rng.integers(0, 5, 40), rng.integers(0, 4, 40), rng.standard_normal(40)
+    v = ca.SX.sym("v", 40)
+    A = ca.Function("A", [v], [_assemble([(rows[:25], cols[:25], v[:25]), (rows[25:], cols[25:], v[25:])], 5, 4)])
+    import scipy.sparse as sp
+
+    np.testing.assert_allclose(np.asarray(ca.densify(A(vals))), sp.coo_matrix((vals, (rows, cols)), (5, 4)).toarray(),
+                               rtol=1e-14, atol=1e-14)

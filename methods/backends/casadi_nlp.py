@@ -13,6 +13,7 @@ class CasadiNLP(NLP):
     #: build the derivatives block by block where the transcription declared its structure
     #: (``structured_derivatives``); False: nlpsol differentiates the whole problem (the same values)
     use_structure = True
+    lift_map_compiles = True
 
     def __init__(self):
         super().__init__()
@@ -81,10 +82,7 @@ class CasadiNLP(NLP):
                 cache[M] = fun.map(M)
             mats = []
             for i, (v, n) in enumerate(zip(vals, arg_sizes)):
-                if i in shared:
-                    mats.append(_sx(v, n, 1))
-                else:
-                    mats.append(_sx(v, n, M))
+                mats.append(self._as_sx(v, n, 1 if i in shared else M))
             res = cache[M](*mats)  # (n_out, M)
             flat = ca.vertsplit(ca.vec(res), 1) if M * n_out else []  # column k = row k
             arr = np.empty(M * n_out, dtype=object)
@@ -94,6 +92,28 @@ class CasadiNLP(NLP):
 
         call.function, call.arg_sizes, call.shared = fun, tuple(arg_sizes), tuple(shared)
         return call
+
+    def weighted_sum(self, weights, exprs):
+        exprs = list(exprs)
+        if not exprs:
+            return 0.0
+        return ca.dot(ca.DM(np.asarray(weights, float)), ca.vertcat(*exprs))
+
+    def _all_symbols(self):
+        """x as one SX column (cached while no variable is added)."""
+        if getattr(self, "_xcat", None) is None or self._xcat.numel() != self.n_var:
+            self._xcat = ca.vertcat(*self._x)
+        return self._xcat
+
+    def _as_sx(self, v, n: int, m: int):
+        """``_sx``, with a fast path for rows made of this NLP's own symbols (a window of the
+        variables): one indexing of x instead of one SX object per element."""
+        if isinstance(v, np.ndarray) and v.dtype == object and v.size == n * m:
+            ids = self._ids
+            idx = [ids.get(id(e), -1) for e in v.ravel().tolist()]
+            if idx and min(idx) >= 0:
+                return ca.reshape(self._all_symbols()[idx], n, m)
+        return _sx(v, n, m)
 
     # --- block-structured derivatives ------------------------------------------------------
     def structure(self, block, mapped, args, weights=None):

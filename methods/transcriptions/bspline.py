@@ -190,12 +190,16 @@ class BSplineCollocation(Transcription):
     vectorised = True
 
     def _mapper(self, nlp):
-        """The one-point function applied to every point: mapped by the back end
-        (``nlp.lift_map``), or (``vectorised = False``) lifted (``nlp.lift``) and called point by point."""
+        """The lifted function (``nlp.lift``) applied to every point: mapped by the back end
+        (``nlp.lift_map``; a back end whose lift_map compiles the function itself gets it unlifted,
+        the same expressions), or (``vectorised = False``) called point by point."""
         def mapper(fn, sizes, n_out, shared=()):
-            if self.vectorised:  # traced once, by the back end's lift_map
+            if self.vectorised and nlp.lift_map_compiles:  # traced once, by the back end's lift_map
                 return nlp.lift_map(fn, sizes, n_out, shared)
-            return NLP.lift_map(nlp, nlp.lift(fn, sizes, n_out), sizes, n_out, shared)
+            lifted = nlp.lift(fn, sizes, n_out)
+            if self.vectorised:
+                return nlp.lift_map(lifted, sizes, n_out, shared)
+            return NLP.lift_map(nlp, lifted, sizes, n_out, shared)
 
         return mapper
 
@@ -268,9 +272,12 @@ class BSplineCollocation(Transcription):
             args = (_rows(self.B_q, jx, kx), _rows(self.Bu_q, ju, ku), _rows(self.dBu_q, ju, ku),
                     _coef_rows(Cx, jx, kx), _coef_rows(Cu, ju, ku), tq, span)
             Ls = lagrange(*args)[:, 0]
-            J = 0.0
-            for i in range(self.tau_q.size):
-                J = J + span * self.w_q[i] * Ls[i]
+            if free:
+                J = 0.0
+                for i in range(self.tau_q.size):
+                    J = J + span * self.w_q[i] * Ls[i]
+            else:
+                J = nlp.weighted_sum(span * self.w_q, Ls)
             if ocp.mayer is None and not free:  # the objective is exactly this weighted sum
                 nlp.structure("objective", lagrange, args, weights=span * self.w_q)
         self._objective(nlp, J, span, Cx[-1])
