@@ -109,11 +109,7 @@ def own_derivatives(nlp):
 
 
 STRUCTURED = ([("bspline", p, {}, False) for p in ("cdpr_J1", "cdpr_J2", "path")]
-              + [("bspline", "cdpr_J2", {"degree": 3, "control_space": "derivative"}, False)]
-              + [(m, p, {}, False) for m in ("hermite_simpson", "hermite_simpson_compressed")
-                 for p in ("cdpr_J1", "cdpr_J2", "path")]
-              + [("hermite_simpson", "cdpr_J1", {"quadrature": "nodes"}, False),
-                 ("hermite_simpson_adaptive", "cdpr_J2", {}, True)])
+              + [("bspline", "cdpr_J2", {"degree": 3, "control_space": "derivative"}, False)])
 
 
 @pytest.mark.parametrize("method,problem,options,nonuniform", STRUCTURED)
@@ -139,7 +135,7 @@ def test_structured_derivatives_are_casadis_own(method, problem, options, nonuni
             np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(b).max()))
 
 
-@pytest.mark.parametrize("method", ["bspline", "hermite_simpson"])
+@pytest.mark.parametrize("method", ["bspline"])
 def test_structure_declined_for_a_free_final_time(method):
     """The free final time enters every point through the span (not a window of variables):
     no structured derivatives, nlpsol differentiates the whole problem."""

@@ -9,7 +9,10 @@ Variants (all by default): ``ours``; ``scaling_none`` (IPOPT ``nlp_scaling_metho
 ``cse`` (CasADi common subexpression elimination); ``lean`` (the solver call alone, no
 re-evaluation of f and g); ``bounds_scaled`` / ``bounds_scaled_grad`` (variables and
 constraints scaled from bounds and magnitudes, ``variants.CasadiPreparedScaled``, with IPOPT's
-own scaling off / on); ``mu_adaptive`` (IPOPT ``mu_strategy = adaptive``). A measurement
+own scaling off / on; ``bounds_scaled_tol1e-10``: the same with IPOPT ``tol = 1e-10``; ``bounds_scaled_strict``: also
+``constr_viol_tol`` in the original units);
+``mu_adaptive`` (IPOPT ``mu_strategy = adaptive``); ``nostruct`` (nlpsol's own derivatives of the
+whole problem, ``CasadiNLP.use_structure = False``). A measurement
 script for docs/performance.md (loaded machines: read the ratios, not the seconds).
 """
 import sys, time, statistics
@@ -38,6 +41,10 @@ def main():
     def nlp():
         return get_solver("casadi_ipopt").prepare(METHODS["hermite_simpson"](ocp, N)).nlp
 
+    def unstructured(n):
+        n.use_structure = False  # nlpsol's own derivatives of the whole problem
+        return n
+
     class Lean:
         """The solver call alone: IPOPT's own f (no re-evaluation of f and g at the returned x)."""
         def __init__(self, p): self.p = p; self.solver = p.solver
@@ -53,6 +60,9 @@ def main():
         "bounds_scaled": lambda: CasadiPreparedScaled(nlp(), opts, {"nlp_scaling_method": "none"}),
         "bounds_scaled_grad": lambda: CasadiPreparedScaled(nlp(), opts),
         "mu_adaptive": lambda: CasadiPrepared(nlp(), {**opts, "mu_strategy": "adaptive"}),
+        "bounds_scaled_tol1e-10": lambda: CasadiPreparedScaled(nlp(), {**opts, "tol": 1e-10}),
+        "bounds_scaled_strict": lambda: CasadiPreparedScaled(nlp(), {**opts, "tol": 1e-10}, original_units=True),
+        "nostruct": lambda: CasadiPrepared(unstructured(nlp()), opts),
     }
     B = baseline.build(N)
     variants = {"baseline": None, **{k: makers[k]() for k in (chosen or makers)}}

@@ -69,9 +69,12 @@ class CasadiPreparedScaled(CasadiPrepared):
     positive row factors); ``solve`` maps the solution back and evaluates f and g at w, as
     ``CasadiPrepared`` does. ``ipopt_extra``: IPOPT options on top (e.g.
     ``nlp_scaling_method = none``, so that IPOPT's own gradient scaling does not act again).
+    IPOPT's tolerances then apply to the scaled rows; ``original_units`` divides
+    ``constr_viol_tol`` by the largest row factor, so that the original constraints are met to
+    the original tolerance.
     """
 
-    def __init__(self, nlp, options: dict, ipopt_extra: dict | None = None):
+    def __init__(self, nlp, options: dict, ipopt_extra: dict | None = None, original_units: bool = False):
         import casadi as ca
 
         self.nlp = nlp
@@ -91,6 +94,9 @@ class CasadiPreparedScaled(CasadiPrepared):
         rows = np.sqrt(np.asarray(ca.sum2(jg ** 2)).ravel())
         sg = np.where(rows > 0, rows, 1.0)
         self._d, self._c, self._sg = d, c, sg
+        options = dict(options)
+        if original_units:  # a scaled violation <= tol / max(sg) bounds the original one by tol
+            options["constr_viol_tol"] = options.get("constr_viol_tol", 1e-8) / float(sg.max())
         opts = {"ipopt": {**IPOPT_COMMON, **options, **(ipopt_extra or {})}, "print_time": False,
                 "record_time": True, "error_on_fail": False}
         self.solver = ca.nlpsol("solver", "ipopt", {"x": v, "f": f_v / sf, "g": g_v / sg}, opts)

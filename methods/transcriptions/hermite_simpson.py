@@ -155,40 +155,6 @@ class HermiteSimpson(QuadratureOption, Transcription):
             for e in terms[:, 0]:
                 J = J + e
         self._objective(nlp, J, span, X[-1])
-        if not free:
-            self._declare_structure(nlp, f, interval, simpson if L is not None and self.quadrature_rule != "nodes"
-                                    else None, X, U, Um, t, tm, dtaus, uniform)
-
-    def _declare_structure(self, nlp, f, interval, simpson, X, U, Um, t, tm, dtaus, uniform):
-        """Declare each defect row (and the Simpson cost) as one function of its interval's own
-        variables (x_k, x_k+1, u_k, u_k+1[, ubar_k]), with f at both nodes evaluated inside:
-        the same values as the rows built above, so that a back end may differentiate them
-        interval by interval (``NLP.structure``; CasADi: ``CasadiNLP.structured_derivatives``)."""
-        nx, nu, sep = self.ocp.n_x, self.ocp.n_u, self.separated
-
-        def parts(xk, xk1, uk, uk1, *rest):
-            rest = list(rest)
-            d = () if uniform else (rest.pop(),)
-            tk, tk1, tmk = rest[-3:]
-            um = tuple(rest[:-3])  # (ubar_k,) in the separated form
-            fk, fk1 = f(tk, xk, uk), f(tk1, xk1, uk1)
-            out = interval(xk, xk1, fk, fk1, uk, uk1, tmk, *um, *d)
-            return out, (tk, tmk, tk1), um, d
-
-        def defect_row(*args):
-            return parts(*args)[0][:nx]
-
-        sizes = (nx, nx, nu, nu) + ((nu,) if sep else ()) + (1, 1, 1) + (() if uniform else (1,))
-        args = (X[:-1], X[1:], U[:-1], U[1:]) + ((Um,) if sep else ()) + (t[:-1], t[1:], tm) + (() if uniform else (dtaus,))
-        nlp.structure("defects", nlp.lift_map(defect_row, sizes, nx), args)
-        if simpson is None or self.ocp.mayer is not None:
-            return
-
-        def cost_row(xk, xk1, uk, uk1, *rest):
-            out, (tk, tmk, tk1), um, d = parts(xk, xk1, uk, uk1, *rest)
-            return simpson(xk, list(out[nx:]), xk1, uk, uk1, tk, tmk, tk1, *um, *d)
-
-        nlp.structure("objective", nlp.lift_map(cost_row, sizes, 1), args, weights=np.ones(len(X) - 1))
 
     def _build_scalar(self, nlp):
         """The per-interval build on object arrays of scalars (kept as the reference of the
