@@ -213,6 +213,28 @@ def test_casadi_options_variant_is_the_same_solver(ocp):
     assert rb.converged and rb.iterations == ra.iterations and rb.cost == pytest.approx(ra.cost, rel=1e-10)
 
 
+def test_bounds_scaled_variant_keeps_the_optimum(ocp):
+    """The bounds-scaled NLP (a change of variables and positive row factors) returns the
+    original NLP's optimum, in the original variables, when its constraint tolerance is taken
+    in original units (the cost to 1e-7 relative; the constraints to 1e-8, plus IPOPT's final move
+    of x inside the bounds, honor_original_bounds, of the order of bound_relax_factor = 1e-8).
+    Not the variables themselves: J1 does not weigh F_z, so the optimum is not unique in it."""
+    from methods.backends import solver_options
+    from methods.backends.casadi_ipopt import CasadiPrepared
+    from methods.backends.casadi_nlp import CasadiNLP
+    from methods.benchmarks.variants import CasadiPreparedScaled
+
+    tr = METHODS["hermite_simpson"](ocp, 8)
+    a, b = CasadiNLP(), CasadiNLP()
+    tr.build(a)
+    tr.build(b)
+    ra = CasadiPrepared(a, solver_options("tight", "ipopt")).solve()
+    rb = CasadiPreparedScaled(b, {**solver_options("tight", "ipopt"), "tol": 1e-10}, original_units=True).solve()
+    assert ra.converged and rb.converged
+    assert rb.cost == pytest.approx(ra.cost, rel=1e-7)
+    assert b.violation(rb.w, rb.g) <= 2e-8
+
+
 def test_pyomo_named_elementary_is_the_same_nlp(ocp):
     """Naming sin/cos/sqrt/... (the default) changes the representation, not the NLP."""
     from methods.backends import solver_options

@@ -1,19 +1,27 @@
 """Hermite-Simpson/J1 solves on casadi_ipopt at N = 320 ... 2560: wall (min of 2), iterations, time per
 iteration and CasADi's callback split; log-log slopes over N.
 
-    python -m methods.benchmarks.interleaved_slope
+    python -m methods.benchmarks.interleaved_slope [--scaled]
 
-A measurement script for docs/performance.md (loaded machines: read the slopes with care).
+``--scaled``: the same NLP in bounds-scaled variables and rows (``variants.CasadiPreparedScaled``,
+``tol = 1e-10``, ``constr_viol_tol`` in original units), to see whether scaling slows the growth
+of the iteration count. A measurement script for docs/performance.md (loaded machines: read the
+slopes with care).
 """
-import time, numpy as np
+import sys, time, numpy as np
 from methods.backends import get_solver
+from methods.backends.base import solver_options
+from methods.benchmarks.variants import CasadiPreparedScaled
 from methods.problems import make_problem
 from methods.transcriptions import METHODS
 
 def main():
+    scaled = "--scaled" in sys.argv[1:]
     ocp = make_problem("cdpr"); rows = []
     for N in (320, 640, 1280, 2560):
         p = get_solver("casadi_ipopt").prepare(METHODS["hermite_simpson"](ocp, N))
+        if scaled:
+            p = CasadiPreparedScaled(p.nlp, {**solver_options("tight", "ipopt"), "tol": 1e-10}, original_units=True)
         ws = []
         for r in range(2):
             t0 = time.perf_counter(); res = p.solve(); ws.append(time.perf_counter() - t0)
