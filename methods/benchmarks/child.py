@@ -24,6 +24,7 @@ from .common import RESULT_MARK, jsonable, peak_rss_mb, ru_maxrss_mb  # noqa: E4
 TASKS = {
     "scaling_cell": "methods.benchmarks.scaling:measure_cell",
     "peer": "methods.benchmarks.peers:measure_peer",
+    "work_precision": "methods.benchmarks.work_precision:measure_point",
     "profile_case": "methods.benchmarks.breakdown:measure_case",
     "casadi_option": "methods.benchmarks.breakdown:measure_casadi_option",
     "build_profile": "methods.benchmarks.breakdown:measure_build",
