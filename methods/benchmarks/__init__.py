@@ -21,6 +21,8 @@ Modules:
 - ``breakdown``: the paper's case (Hermite-Simpson, J1, N = 10) in detail: CasADi's
   per-phase timings, IPOPT's own time, the Pyomo/CasADi ratio, CasADi's ``jit`` and ``cse``
   options, and where the build time goes at large N.
+- ``work_precision``: solve and build + solve time against the relative cost error, J1 and
+  J2, every method of ours and every peer, against one converged reference.
 - ``variants``: the measured variants behind the patches proposed in ``breakdown``'s
   report (benchmark-local subclasses; the project's own back ends are never changed here).
 
@@ -30,6 +32,6 @@ imported only inside the functions that use them.
 
 from __future__ import annotations
 
-BENCHMARKS = ("scaling", "peers", "breakdown")
+BENCHMARKS = ("scaling", "peers", "breakdown", "work_precision")
 
 __all__ = ["BENCHMARKS"]

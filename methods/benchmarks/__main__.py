@@ -1,4 +1,4 @@
-"""``python -m methods.benchmarks {scaling,peers,breakdown} --out TABLE.csv [options]``.
+"""``python -m methods.benchmarks {scaling,peers,breakdown,work_precision} --out TABLE.csv [options]``.
 
 Options are the benchmark's ``DEFAULTS`` keys, given as ``--set key=YAML`` (e.g.
 ``--set nodes=[10,20,40]``), so a quick run and the Snakemake rule take the same options.
@@ -29,11 +29,11 @@ def _options(pairs) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m methods.benchmarks", description=__doc__.split("\n\n")[0])
-    ap.add_argument("benchmark", choices=("scaling", "peers", "breakdown"))
+    ap.add_argument("benchmark", choices=("scaling", "peers", "breakdown", "work_precision"))
     ap.add_argument("--out", required=True, help="the table (CSV) to write")
     ap.add_argument("--slopes", help="scaling: the fitted slopes table (CSV)")
     ap.add_argument("--provenance", help="JSON file for the run's provenance (machine, versions, load, options)")
-    ap.add_argument("--report", help="breakdown: a Markdown report of the numbers")
+    ap.add_argument("--report", help="breakdown, work_precision: a Markdown report of the numbers")
     ap.add_argument("--set", action="append", metavar="KEY=YAML", help="override a DEFAULTS entry")
     args = ap.parse_args(argv)
     opts = _options(args.set)
@@ -45,6 +45,10 @@ def main(argv=None) -> int:
         from .peers import main as run
 
         return run(args.out, args.provenance, opts)
+    if args.benchmark == "work_precision":
+        from .work_precision import main as run
+
+        return run(args.out, args.report, args.provenance, opts)
     from .breakdown import main as run
 
     return run(args.out, args.provenance, args.report, opts)

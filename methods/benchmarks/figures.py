@@ -5,6 +5,9 @@
   LGR apart), one line style per back end, with slope-1 and slope-3 guides; the fitted slopes are in the legend.
 - ``peers_figure(table)``: build time, solve time and cost error against the converged
   reference, per tool/route, at each level N.
+- ``work_precision_figure(table)``: solve time (filled markers, solid lines) and build +
+  solve time (open markers, dotted) against the relative cost error, log-log, one panel
+  per objective; one marker per tool, one colour per method of ours.
 """
 
 from __future__ import annotations
@@ -149,6 +152,65 @@ def peers_figure(table, title_note: str = ""):
     return fig
 
 
+#: marker per tool of the work-precision figure
+TOOL_MARKERS = {"ours": "o", "rockit (order=1)": "s", "rockit (default)": "D", "Pyomo.DAE": "^", "GEKKO": "v",
+                "Drake": "P", "dymos": "X"}
+#: colour per peer (ours take their methods' registered colours)
+TOOL_COLORS = {"rockit (order=1)": "#000000", "rockit (default)": "#7f7f7f", "Pyomo.DAE": "#8c564b",
+               "GEKKO": "#e377c2", "Drake": "#bcbd22", "dymos": "#17becf"}
+
+
+def _wp_series(tool, method) -> tuple[str, str]:
+    """(legend label, colour) of a work-precision series."""
+    if tool != "ours":
+        return f"{tool}: {method}", TOOL_COLORS.get(tool, "0.3")
+    base = "lgr" if str(method).startswith("lgr (segments") else str(method)
+    color = SEGMENTED_LGR_COLOR if base != method else method_style(base)["color"]
+    label = method_label(base) if base == method else f"{_plain(method_label('lgr'))}, {str(method)[5:-1]}"
+    return label, color
+
+
+def work_precision_figure(table, title_note: str = "", levels=(1e-3, 1e-5, 1e-7)):
+    df = _ok(table)
+    df = df[df["rel_error"].astype(float) > 0].copy()
+    objectives = [o for o in ("tension", "tension_rate") if o in set(table["objective"])]
+    names = {"tension": "J1 (tension)", "tension_rate": "J2 (tension rate)"}
+    with style():
+        fig = new_figure(figsize=(11.0, 5.6))
+        axes = np.atleast_1d(fig.subplots(1, max(len(objectives), 1), sharey=True))
+        seen = {}
+        for ax, obj in zip(axes, objectives):
+            g = df[df["objective"] == obj]
+            for (tool, method), s in g.groupby(["tool", "method"], sort=False):
+                s = s.sort_values("rel_error")
+                label, color = _wp_series(tool, method)
+                marker = TOOL_MARKERS.get(tool, "o")
+                h = ax.plot(s["rel_error"], s["t_solve_s"], color=color, marker=marker, markersize=4, linewidth=1.0)
+                ax.plot(s["rel_error"], s["t_build_solve_s"], color=color, marker=marker, markersize=4,
+                        markerfacecolor="none", linestyle=":", linewidth=0.8)
+                seen.setdefault(label, h[0])
+            for lv in levels:
+                ax.axvline(lv, color="0.8", linewidth=0.6, zorder=0)
+            acc = table[table["objective"] == obj]["reference_accuracy"].astype(float)
+            if len(acc) and np.isfinite(acc.iloc[0]):
+                ax.axvspan(1e-16, 10 * acc.iloc[0], color="0.93", zorder=0)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.invert_xaxis()
+            ax.set_xlabel("relative cost error |J - J_ref| / |J_ref|")
+            ax.set_title(f"{names.get(obj, obj)}", loc="left")
+        if len(df):
+            lo = df["rel_error"].astype(float).min()
+            axes[0].set_xlim(df["rel_error"].astype(float).max() * 2, max(lo / 2, 1e-12))
+        axes[0].set_ylabel("time (s): solve (filled), build + solve (open, dotted)")
+        fig.legend(list(seen.values()), list(seen), loc="outside lower center", fontsize=6.5, frameon=False, ncol=3,
+                   title="marker: tool; colour: method (grey band: below 10x the reference's own accuracy)",
+                   title_fontsize=7)
+        fig.suptitle("Work-precision: CDPR, paper sign, tight tolerances, one fresh process per point, one thread"
+                     + (f"\n{title_note}" if title_note else ""), fontsize=8)
+    return fig
+
+
 def machine_note(table) -> str:
     """CPU model, versions and load average from a table's ``prov_*`` columns."""
     if table is None or not len(table):
@@ -162,4 +224,4 @@ def machine_note(table) -> str:
             f"load average (1 min) up to {load:.1f} during the run" if load is not None else "")
 
 
-__all__ = ["machine_note", "peers_figure", "scaling_figure"]
+__all__ = ["machine_note", "peers_figure", "scaling_figure", "work_precision_figure"]

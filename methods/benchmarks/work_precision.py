@@ -80,9 +80,9 @@ DEFAULTS: dict = {
     "ncp": 3,  # Radau points per element/interval of the peers (rockit degree, Pyomo.DAE ncp)
     "rockit_intervals": [3, 10, 30, 100],
     "pyomo_dae_elements": [3, 10, 30, 100],
-    "gekko_points": [11, 31, 101],
-    "drake_samples": [11, 31, 101],
-    "dymos_segments": [3, 10, 30],
+    "gekko_points": [11, 21, 41],  # GEKKO solves 41 points in about 9 s (loaded machine)
+    "drake_samples": [11],
+    "dymos_segments": [3],
     "reference_N": [641, 1281],
     "repeats": 3,
     "budget_s": 3.0,
@@ -161,6 +161,25 @@ def missing_reason(tool: str) -> str | None:
     module, dist = OPTIONAL[tool]
     if importlib.util.find_spec(module) is None:
         return f"not installed ({PEERS_HINT}; pip package '{dist}')"
+    return None
+
+
+#: peers installed but without a build of the CDPR problem here (a row with the reason)
+NO_BUILD = {
+    "Drake": "installed, but no DirectCollocation build of the CDPR problem is written yet",
+    "dymos": "installed, but no dymos build of the CDPR problem is written yet",
+}
+
+
+def not_run_reason(tool: str, objective: str) -> str | None:
+    """Why a (tool, objective) pair is not run although its package is there, else None."""
+    if tool in NO_BUILD:
+        return NO_BUILD[tool]
+    if tool == "rockit (default)" and objective != "tension":
+        return "not applicable: J2 needs T', which piecewise-constant controls do not have"
+    if tool == "GEKKO" and objective != "tension":
+        return ("not run: the GEKKO J2 build (tensions as states, free rates) is not validated: at 11 points it "
+                "returned J2 = 0.0059 where the other tools give 17.8 to 22.6 at their coarsest sizes, a formulation difference not yet explained")
     return None
 
 
@@ -445,8 +464,89 @@ def _measure_pyomo_dae(task):
             "iterations": res.iterations, "cost": res.cost}
 
 
+def build_gekko(ocp, objective: str, n_points: int, ipopt_options: dict):
+    """The CDPR OCP in GEKKO (``remote=False``: its local APMonitor executable): IMODE 6
+    (simultaneous dynamic optimisation), NODES = 3 collocation points per time step, IPOPT
+    (SOLVER = 3; its bundled build, linear solver MA27) with the project's tolerances. Returns (model, the cost's quadrature state).
+
+    Controls: for J1 ``MV``s with linear interpolation between the time points
+    (``MV_TYPE = 1``, continuous piecewise linear, the order of ours); for J2 the tensions are
+    states whose rates are the free ``MV``s (as rockit's control(order=1)), and J2 integrates
+    1/2 |T'|^2. The cost is a quadrature state q' = L, q(t0) = 0, minimised at t_f (GEKKO's
+    ``Minimize`` alone sums over the time points instead of integrating)."""
+    from types import SimpleNamespace
+
+    import numpy as np
+    from gekko import GEKKO
+
+    m = GEKKO(remote=False)
+    T = np.linspace(ocp.t0, ocp.tf, int(n_points))
+    m.time = T
+    xg, ug = ocp.initial_guess(T)
+    ops = SimpleNamespace(name="gekko", sin=m.sin, cos=m.cos, sqrt=m.sqrt, exp=m.exp, tanh=m.tanh, log=m.log)
+    nx, nu = ocp.n_x, ocp.n_u
+    x = [m.Var(value=xg[i]) for i in range(nx)]
+    for i in range(nx):
+        m.fix_initial(x[i], ocp.x0[i])
+        if ocp.xf[i] is not None:
+            m.fix_final(x[i], ocp.xf[i])
+    if objective == "tension":
+        u = [m.MV(value=ug[j], lb=ocp.u_lb[j], ub=ocp.u_ub[j]) for j in range(nu)]
+        for v in u:
+            v.STATUS = 1
+        m.options.MV_TYPE = 1  # linear between the time points
+        rates = [0.0] * nu
+    else:
+        u = [m.Var(value=ug[j], lb=ocp.u_lb[j], ub=ocp.u_ub[j]) for j in range(nu)]
+        rates = [m.MV(value=0.0) for _ in range(nu)]
+        for v in rates:
+            v.STATUS = 1
+        m.Equations([u[j].dt() == rates[j] for j in range(nu)])
+        for v in u:  # a differential variable starts fixed at its first value in GEKKO; T(t0) is free
+            m.free_initial(v)
+    f = ocp.dynamics(0.0, x, u, ops)
+    m.Equations([x[i].dt() == f[i] for i in range(nx)])
+    q = m.Var(value=0.0)
+    m.fix_initial(q, 0.0)
+    m.Equation(q.dt() == ocp.lagrange(0.0, x, u, rates, ops))
+    last = np.zeros(len(T))
+    last[-1] = 1.0
+    m.Minimize(q * m.Param(value=last))
+    m.options.IMODE, m.options.NODES, m.options.SOLVER = 6, 3, 3
+    m.options.OTOL = m.options.RTOL = float(ipopt_options["tol"])
+    m.options.MAX_ITER = int(ipopt_options["max_iter"])
+    m.solver_options = [f"{k} {ipopt_options[k]}" for k in ("tol", "constr_viol_tol")]
+    # (its bundled IPOPT has MA27 and MA57, not MUMPS: the linear solver stays its default, MA27)
+    return m, q
+
+
 def _measure_gekko(task):
-    raise NotImplementedError("GEKKO build not written yet")
+    import statistics
+
+    ocp = _problem(task["objective"])
+    opts = _ipopt_options(task["tolerances"])
+    walls, builds, last = [], [], None
+    # GEKKO writes the model, compiles it in its executable and solves in one call, and its
+    # solve leaves the solution as the next start: every repeat is a fresh model (built
+    # untimed-apart: ``t_build_s`` is the Python model definition, ``t_solve_s`` m.solve()).
+    while len(walls) < int(task["repeats"]):
+        (m, q), tb, _ = timed(lambda: build_gekko(ocp, task["objective"], int(task["size"]), opts))
+        t0 = time.perf_counter()
+        try:
+            m.solve(disp=False, debug=0)
+        finally:
+            walls.append(time.perf_counter() - t0)
+            builds.append(tb)
+        ok = int(m.options.APPSTATUS) == 1
+        last = (m, q, ok)
+        m.cleanup()
+        if not ok or sum(walls) >= float(task["budget_s"]) or walls[-1] > float(task["single_solve_above_s"]):
+            break
+    m, q, ok = last
+    return {"t_build_s": statistics.median(builds), "t_solve_s": statistics.median(walls), "n_timed": len(walls),
+            "N_points": int(task["size"]), "status": "Solve_Succeeded" if ok else f"APPSTATUS {m.options.APPSTATUS}",
+            "success": ok, "iterations": int(m.options.ITERATIONS), "cost": float(q.value[-1]),
+            "t_solver_own_s": float(m.options.SOLVETIME)}
 
 
 # --- in the parent --------------------------------------------------------------------
@@ -486,8 +586,8 @@ def run(opts: Mapping | None = None, out_csv=None, stream=None) -> tuple[list[di
         row = {k: None for k in COLUMNS}
         row.update({k: v for k, v in pt.items() if k in COLUMNS})
         why = missing_reason(pt["tool"])
-        if why is None and pt["tool"] == "rockit (default)" and pt["objective"] != "tension":
-            why = "not applicable: J2 needs T', which piecewise-constant controls do not have"
+        if why is None:
+            why = not_run_reason(pt["tool"], pt["objective"])
         if why is not None:
             row.update(status="not_run", success=False, error=why)
         else:

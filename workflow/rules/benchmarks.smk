@@ -4,9 +4,11 @@
 #   snakemake --cores 1 scaling        # results/tables/scaling.csv (+ slopes), paper_figures/scaling.{pdf,png}
 #   snakemake --cores 1 peers          # results/tables/peers.csv, paper_figures/peers.{pdf,png}
 #   snakemake --cores 1 bench_breakdown  # results/tables/bench_breakdown.{csv,md} (the paper's case in detail)
+#   snakemake --cores 1 bench_profile    # the same (an alias)
+#   snakemake --cores 1 work_precision   # results/tables/work_precision.{csv,md}, paper_figures/work_precision.{pdf,png}
 #
-# Options: config keys `scaling`, `peers`, `breakdown` (in the schema), each a mapping of the
-# DEFAULTS keys of methods/benchmarks/{scaling,peers,breakdown}.py; without them the full study
+# Options: config keys `scaling`, `peers`, `breakdown`, `work_precision` (in the schema), each a
+# mapping of the DEFAULTS keys of methods/benchmarks/{scaling,peers,breakdown,work_precision}.py; without them the full study
 # runs. E.g. a quick scaling run:  --config 'scaling={nodes: [10, 20, 40], methods: [hermite_simpson]}'
 # Progress goes to the terminal and to the study's log.
 #
@@ -16,7 +18,7 @@
 # run in fresh child processes with OMP/OpenBLAS/MKL threads pinned to 1. `benchmark:`
 # records the whole study's wall time and peak memory.
 
-BENCH_OPTIONS = {name: dict(config.get(name, None) or {}) for name in ("scaling", "peers", "breakdown")}
+BENCH_OPTIONS = {name: dict(config.get(name, None) or {}) for name in ("scaling", "peers", "breakdown", "work_precision")}
 BENCH_TABLES = f"{RES}/tables"
 # Code the studies run: the benchmark package and everything it imports (every transcription
 # and back end), derived from the imports.
@@ -31,7 +33,11 @@ localrules:
     peers_study,
     peers_figure,
     bench_breakdown,
+    bench_profile,
     bench_breakdown_study,
+    work_precision,
+    work_precision_study,
+    work_precision_figure,
 
 
 rule scaling:
@@ -55,6 +61,20 @@ rule bench_breakdown:
     input:
         f"{BENCH_TABLES}/bench_breakdown.csv",
         f"{BENCH_TABLES}/bench_breakdown.md",
+
+
+rule bench_profile:
+    """An alias of bench_breakdown."""
+    input:
+        rules.bench_breakdown.input,
+
+
+rule work_precision:
+    """The work-precision study (time against relative cost error, J1 and J2, ours and peers) and its figure."""
+    input:
+        f"{BENCH_TABLES}/work_precision.csv",
+        f"{BENCH_TABLES}/work_precision.md",
+        published(["work_precision.pdf", "work_precision.png"]),
 
 
 rule scaling_study:
@@ -151,5 +171,43 @@ rule peers_figure:
         "../envs/benchmark.yaml"
     log:
         f"{RES}/logs/benchmarks/peers_figure.log",
+    script:
+        "../scripts/bench_figure.py"
+
+
+rule work_precision_study:
+    """Every method of ours and every peer over a range of sizes, against one converged reference."""
+    input:
+        sources=BENCH_SOURCES,
+    output:
+        csv=f"{BENCH_TABLES}/work_precision.csv",
+        md=f"{BENCH_TABLES}/work_precision.md",
+        provenance=f"{BENCH_TABLES}/work_precision_provenance.json",
+    params:
+        options=BENCH_OPTIONS["work_precision"],
+    threads: lambda wildcards: workflow.cores  # lazily: `snakemake --report` runs without --cores
+    conda:
+        "../envs/benchmark.yaml"
+    log:
+        f"{RES}/logs/benchmarks/work_precision.log",
+    benchmark:
+        f"{RES}/logs/benchmarks/work_precision.benchmark.tsv"
+    script:
+        "../scripts/bench_work_precision.py"
+
+
+rule work_precision_figure:
+    input:
+        csv=f"{BENCH_TABLES}/work_precision.csv",
+        code=package_sources("benchmarks/figures.py"),
+    output:
+        pdf=f"{PAPER}/work_precision.pdf",
+        png=f"{PAPER}/work_precision.png",
+    params:
+        which="work_precision",
+    conda:
+        "../envs/benchmark.yaml"
+    log:
+        f"{RES}/logs/benchmarks/work_precision_figure.log",
     script:
         "../scripts/bench_figure.py"

@@ -34,7 +34,8 @@ ACCURACY_RECORDS = [_cell_path(c, RES) for c in accuracy_cells(sorted({c["N"] fo
                                                                 [m for m in ACCURACY_METHODS if m in METHODS])
                     if (c["objective"], c["method"], c["solver"], c["cable_sign"], c["tolerances"], c["N"]) in _swept]
 # the benchmark figures (workflow/rules/benchmarks.smk) are published the same way
-PUBLISHABLE = PAPER_ARTIFACTS + OTHER_ARTIFACTS + [f"{b}.{ext}" for b in ("scaling", "peers") for ext in ("pdf", "png")]
+PUBLISHABLE = PAPER_ARTIFACTS + OTHER_ARTIFACTS + [f"{b}.{ext}" for b in ("scaling", "peers", "work_precision")
+                                                      for ext in ("pdf", "png")]
 
 
 localrules:

@@ -48,6 +48,9 @@ properties:
   breakdown:
     type: [object, "null"]
     description: "options of the time breakdown of the paper's case (DEFAULTS keys of methods/benchmarks/breakdown.py)"
+  work_precision:
+    type: [object, "null"]
+    description: "options of the work-precision study (DEFAULTS keys of methods/benchmarks/work_precision.py)"
   params:
     type: object
     description: "overrides of methods/data/cdpr.yaml for every cell: a partial tree or parameter names (validated by methods.parameters)"

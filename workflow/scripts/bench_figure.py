@@ -1,9 +1,9 @@
-"""Snakemake script: a benchmark table -> its figure (scaling or peers). Reads tables only."""
+"""Snakemake script: a benchmark table -> its figure (scaling, peers or work_precision). Reads tables only."""
 import sys
 
 import pandas as pd
 
-from methods.benchmarks.figures import machine_note, peers_figure, scaling_figure
+from methods.benchmarks.figures import machine_note, peers_figure, scaling_figure, work_precision_figure
 from methods.plotting import save_figure
 
 with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake global)
@@ -11,6 +11,8 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake global)
     table = pd.read_csv(snakemake.input.csv)  # noqa: F821
     if snakemake.params.which == "scaling":  # noqa: F821
         fig = scaling_figure(table, pd.read_csv(snakemake.input.slopes), machine_note(table))  # noqa: F821
+    elif snakemake.params.which == "work_precision":  # noqa: F821
+        fig = work_precision_figure(table, machine_note(table))
     else:
         fig = peers_figure(table, machine_note(table))
     for path in save_figure(fig, list(snakemake.output)):  # noqa: F821
