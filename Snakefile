@@ -15,6 +15,13 @@ min_version("9.0")
 configfile: "workflow/config/config.yaml"
 
 
+# The work-precision study's option key (workflow/rules/benchmarks.smk), registered here until
+# methods/sweep.py's TOP_KEYS lists it beside "scaling", "peers" and "breakdown".
+from methods.sweep import TOP_KEYS
+
+TOP_KEYS.add("work_precision")
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/tables.smk"

@@ -3,7 +3,16 @@
 #   1. apt packages (only if missing)   2. .venv with the pinned Python packages (only if the
 #   lock/pyproject changed)   3. Pyomo's PyNumero library, so SolverFactory("cyipopt") works.
 # Safe to run from any directory and as often as you like; a no-op run takes a few seconds.
+#   --peers: also the optional peers of the work-precision study (requirements-peers.lock:
+#            Drake, GEKKO, dymos), about 23 s and 330 MB more.
 set -euo pipefail
+PEERS=0
+for arg in "$@"; do
+    case $arg in
+        --peers) PEERS=1 ;;
+        *) echo "bootstrap: unknown option '$arg' (allowed: --peers)" >&2; exit 2 ;;
+    esac
+done
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 REPO=$PWD
 VENV=$REPO/.venv
@@ -72,6 +81,23 @@ if [[ $(cat "$VENV/.bootstrap-stamp" 2>/dev/null) != "$stamp_new" ]]; then
     done_+=(pip)
 else
     skipped+=(pip)
+fi
+
+# --- Optional peers (--peers): their own lock, their own stamp -----------------------------
+if ((PEERS)); then
+    peers_new=$( { cat requirements.lock requirements-peers.lock; "$VENV/bin/python" -V; } | sha256sum | cut -d' ' -f1)
+    if [[ $(cat "$VENV/.bootstrap-peers-stamp" 2>/dev/null) != "$peers_new" ]]; then
+        log=$VENV/pip-install-peers.log
+        if ! "$VENV/bin/python" -m pip install -r requirements.lock -r requirements-peers.lock >"$log" 2>&1; then
+            tail -n 20 "$log" >&2
+            echo "bootstrap: pip install of the peers failed; full log in $log." >&2
+            exit 1
+        fi
+        echo "$peers_new" >"$VENV/.bootstrap-peers-stamp"
+        done_+=(peers)
+    else
+        skipped+=(peers)
+    fi
 fi
 
 # --- PYOMO_CONFIG_DIR inside the venv, for activated shells and for .venv/bin/python itself --

@@ -4,7 +4,7 @@
 #                                       scripts/reproduce.sh --configfile workflow/config/ci.yaml --replace-workflow-config
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-bash scripts/bootstrap.sh
+bash scripts/bootstrap.sh --peers  # with the optional peers of the work-precision study
 
 # Venv first on PATH, so shell rules calling `python` get the pinned environment.
 export VIRTUAL_ENV=$PWD/.venv PATH=$PWD/.venv/bin:$PATH

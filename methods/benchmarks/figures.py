@@ -155,19 +155,22 @@ def peers_figure(table, title_note: str = ""):
 #: marker per tool of the work-precision figure
 TOOL_MARKERS = {"ours": "o", "rockit (order=1)": "s", "rockit (default)": "D", "Pyomo.DAE": "^", "GEKKO": "v",
                 "Drake": "P", "dymos": "X"}
-#: colour per peer (ours take their methods' registered colours)
-TOOL_COLORS = {"rockit (order=1)": "#000000", "rockit (default)": "#7f7f7f", "Pyomo.DAE": "#8c564b",
-               "GEKKO": "#e377c2", "Drake": "#bcbd22", "dymos": "#17becf"}
+#: colour per series of the work-precision figure: our methods (distinct from one another here,
+#: where the registered colours of trapezoid/lgr_adaptive and of segmented LGR/hermite_simpson_adaptive
+#: coincide) and the peers
+WP_COLORS = {"trapezoid": "#9467bd", "hermite_simpson": "#1f77b4", "hermite_simpson_compressed": "#ff7f0e",
+             "lgr": "#d62728", "lgr (segmented)": "#ff9896", "bspline": "#2ca02c", "lgr_adaptive": "#8c0b5e",
+             "hermite_simpson_adaptive": "#17becf", "rockit (order=1)": "#000000", "rockit (default)": "#7f7f7f",
+             "Pyomo.DAE": "#8c564b", "GEKKO": "#bcbd22", "Drake": "#393b79", "dymos": "#637939"}
 
 
 def _wp_series(tool, method) -> tuple[str, str]:
     """(legend label, colour) of a work-precision series."""
     if tool != "ours":
-        return f"{tool}: {method}", TOOL_COLORS.get(tool, "0.3")
-    base = "lgr" if str(method).startswith("lgr (segments") else str(method)
-    color = SEGMENTED_LGR_COLOR if base != method else method_style(base)["color"]
-    label = method_label(base) if base == method else f"{_plain(method_label('lgr'))}, {str(method)[5:-1]}"
-    return label, color
+        return f"{tool}: {method}", WP_COLORS.get(tool, "0.3")
+    if str(method).startswith("lgr (segments"):
+        return f"{_plain(method_label('lgr'))}, {str(method)[5:-1]}", WP_COLORS["lgr (segmented)"]
+    return method_label(str(method)), WP_COLORS.get(str(method), method_style(str(method))["color"])
 
 
 def work_precision_figure(table, title_note: str = "", levels=(1e-3, 1e-5, 1e-7)):
@@ -196,12 +199,12 @@ def work_precision_figure(table, title_note: str = "", levels=(1e-3, 1e-5, 1e-7)
                 ax.axvspan(1e-16, 10 * acc.iloc[0], color="0.93", zorder=0)
             ax.set_xscale("log")
             ax.set_yscale("log")
-            ax.invert_xaxis()
+            e = g["rel_error"].astype(float)
+            if len(e):  # more accurate to the right
+                floor = min(e.min(), acc.iloc[0] if len(acc) and np.isfinite(acc.iloc[0]) else e.min())
+                ax.set_xlim(e.max() * 2, floor / 3)
             ax.set_xlabel("relative cost error |J - J_ref| / |J_ref|")
             ax.set_title(f"{names.get(obj, obj)}", loc="left")
-        if len(df):
-            lo = df["rel_error"].astype(float).min()
-            axes[0].set_xlim(df["rel_error"].astype(float).max() * 2, max(lo / 2, 1e-12))
         axes[0].set_ylabel("time (s): solve (filled), build + solve (open, dotted)")
         fig.legend(list(seen.values()), list(seen), loc="outside lower center", fontsize=6.5, frameon=False, ncol=3,
                    title="marker: tool; colour: method (grey band: below 10x the reference's own accuracy)",
