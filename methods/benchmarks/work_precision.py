@@ -71,15 +71,15 @@ DEFAULTS: dict = {
     "tolerances": "tight",
     "tools": list(TOOLS),
     "methods": list(FIXED_METHODS),
-    "nodes": [10, 20, 40, 80, 160],
+    "nodes": [10, 20, 40, 80, 160, 320],
     "lgr_single_max": 40,  # single-segment LGR up to this N; segmented above
     "lgr_points_per_segment": 10,
     "adaptive_methods": list(ADAPTIVE_METHODS),
     "mesh_tols": [1e-3, 1e-5, 1e-7],
     "mesh_max_iter": 30,
     "ncp": 3,  # Radau points per element/interval of the peers (rockit degree, Pyomo.DAE ncp)
-    "rockit_intervals": [3, 10, 30, 100],
-    "pyomo_dae_elements": [3, 10, 30, 100],
+    "rockit_intervals": [5, 10, 20, 40, 80, 160],
+    "pyomo_dae_elements": [3, 6, 12, 24, 48, 96],
     "gekko_points": [11, 21, 41],  # GEKKO solves 41 points in about 9 s (loaded machine)
     "drake_samples": [11],
     "dymos_segments": [3],
