@@ -166,7 +166,6 @@ def missing_reason(tool: str) -> str | None:
 
 #: peers installed but without a build of the CDPR problem here (a row with the reason)
 NO_BUILD = {
-    "Drake": "installed, but no DirectCollocation build of the CDPR problem is written yet",
     "dymos": "installed, but no dymos build of the CDPR problem is written yet",
 }
 
@@ -208,6 +207,8 @@ def measure_point(task: Mapping) -> dict:
         return _measure_pyomo_dae(task)
     if tool == "GEKKO":
         return _measure_gekko(task)
+    if tool == "Drake":
+        return _measure_drake(task)
     raise ValueError(f"no build for peer tool {tool!r}")
 
 
@@ -547,6 +548,122 @@ def _measure_gekko(task):
             "N_points": int(task["size"]), "status": "Solve_Succeeded" if ok else f"APPSTATUS {m.options.APPSTATUS}",
             "success": ok, "iterations": int(m.options.ITERATIONS), "cost": float(q.value[-1]),
             "t_solver_own_s": float(m.options.SOLVETIME)}
+
+
+def _drake_system(ocp, order: int):
+    """The CDPR dynamics as a Drake ``LeafSystem`` templated on the scalar type (DirectCollocation
+    differentiates it with AutoDiffXd). ``order`` 1: the tensions are states too, their rates the input."""
+    import numpy as np
+    from pydrake.math import cos, sin, sqrt
+    from pydrake.systems.framework import LeafSystem_
+    from pydrake.systems.scalar_conversion import TemplateSystem
+
+    from types import SimpleNamespace
+
+    ops = SimpleNamespace(name="drake", sin=sin, cos=cos, sqrt=sqrt)
+    nx, nu = ocp.n_x, ocp.n_u
+
+    @TemplateSystem.define("CdprSystem_")
+    def CdprSystem_(T):
+        class Impl(LeafSystem_[T]):
+            def _construct(self, converter=None):
+                LeafSystem_[T].__init__(self, converter)
+                self.DeclareVectorInputPort("u", nu)
+                self.DeclareContinuousState(nx + nu * order)
+
+            def _construct_copy(self, other, converter=None):
+                Impl._construct(self, converter=converter)
+
+            def DoCalcTimeDerivatives(self, context, derivatives):
+                z = context.get_continuous_state_vector().CopyToVector()
+                v = self.get_input_port(0).Eval(context)
+                x, u = list(z[:nx]), list(z[nx:]) if order else list(v)
+                f = list(ocp.dynamics(context.get_time(), x, u, ops)) + (list(v) if order else [])
+                derivatives.get_mutable_vector().SetFromVector(np.array(f, dtype=z.dtype))
+
+        return Impl
+
+    return CdprSystem_[None]()
+
+
+def build_drake(ocp, objective: str, n_samples: int, ipopt_options: dict):
+    """The CDPR OCP through Drake's ``DirectCollocation`` (Hermite-Simpson: cubic states,
+    first-order-hold inputs, the running cost integrated by Drake's rule over the knots) with a
+    fixed, uniform time step, solved by Drake's IPOPT (SPRAL, limited-memory Hessian: see below). For J1 the input is the control; for J2
+    the tensions are states and their rates the input (J2 = 1/2 int |T'|^2 needs the rate).
+    Returns (program, dircol)."""
+    import numpy as np
+    from pydrake.planning import DirectCollocation
+    from pydrake.solvers import IpoptSolver
+    from pydrake.trajectories import PiecewisePolynomial
+
+    order = 0 if objective == "tension" else 1
+    nx, nu = ocp.n_x, ocp.n_u
+    sys_ = _drake_system(ocp, order)
+    h = (ocp.tf - ocp.t0) / (int(n_samples) - 1)
+    dc = DirectCollocation(sys_, sys_.CreateDefaultContext(), int(n_samples), h, h)
+    prog = dc.prog()
+    dc.AddEqualTimeIntervalsConstraints()
+    x, v = dc.state(), dc.input()
+    u = x[nx:] if order else v
+    for j in range(nu):
+        dc.AddConstraintToAllKnotPoints(u[j] >= ocp.u_lb[j])
+        dc.AddConstraintToAllKnotPoints(u[j] <= ocp.u_ub[j])
+    x0, xN = dc.initial_state(), dc.final_state()
+    prog.AddBoundingBoxConstraint(np.array(ocp.x0), np.array(ocp.x0), x0[:nx])
+    for i, val in enumerate(ocp.xf):
+        if val is not None:
+            prog.AddBoundingBoxConstraint(val, val, xN[i])
+    zero = [0.0] * nu
+    dc.AddRunningCost(ocp.lagrange(0.0, list(x[:nx]), list(u), list(v) if order else zero, _symbolic_ops()))
+    T = np.linspace(ocp.t0, ocp.tf, int(n_samples))
+    xg, ug = ocp.initial_guess(T)
+    zg = np.vstack([xg, ug]) if order else xg
+    vg = np.zeros((nu, len(T))) if order else ug
+    dc.SetInitialTrajectory(PiecewisePolynomial.FirstOrderHold(T, vg), PiecewisePolynomial.FirstOrderHold(T, zg))
+    sid = IpoptSolver().solver_id()
+    # The wheel's IPOPT differs from ours in two ways: no MUMPS (its linear solver stays SPRAL, and
+    # the MUMPS options are rejected), and Drake passes no Hessian (IPOPT runs limited-memory
+    # quasi-Newton, its only choice there; hessian_approximation=exact is rejected).
+    for k in ("tol", "constr_viol_tol", "max_iter", "print_level"):
+        if k in ipopt_options:
+            prog.SetSolverOption(sid, k, ipopt_options[k])
+    return prog, dc
+
+
+def _symbolic_ops():
+    from types import SimpleNamespace
+
+    from pydrake.symbolic import cos, sin, sqrt
+
+    return SimpleNamespace(name="drake_symbolic", sin=sin, cos=cos, sqrt=sqrt)
+
+
+def _measure_drake(task):
+    from pydrake.solvers import IpoptSolver
+
+    ocp = _problem(task["objective"])
+    (prog, dc), tb, _ = timed(lambda: build_drake(ocp, task["objective"], int(task["size"]),
+                                                  _ipopt_options(task["tolerances"])))
+    solver = IpoptSolver()
+
+    class R:
+        pass
+
+    def solve():  # from the program's initial guess every time
+        res = solver.Solve(prog, prog.initial_guess(), None)
+        out = R()
+        out.res = res
+        return out
+
+    tim = time_solves(solve, task["repeats"], task["budget_s"], task["single_solve_above_s"])
+    res = tim.pop("result").res
+    tim.pop("series")
+    det = res.get_solver_details()
+    return {**tim, "t_build_s": tb, "n_var": int(prog.num_vars()),
+            "n_con": int(sum(c.evaluator().num_constraints() for c in prog.GetAllConstraints())),
+            "N_points": int(task["size"]), "status": str(res.get_solution_result()), "success": bool(res.is_success()),
+            "iterations": None, "cost": float(res.get_optimal_cost()), "ipopt_status": int(det.status)}
 
 
 # --- in the parent --------------------------------------------------------------------
