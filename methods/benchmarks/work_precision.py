@@ -81,7 +81,7 @@ DEFAULTS: dict = {
     "rockit_intervals": [5, 10, 20, 40, 80, 160],
     "pyomo_dae_elements": [3, 6, 12, 24, 48, 96],
     "gekko_points": [11, 21, 41],  # GEKKO solves 41 points in about 9 s (loaded machine)
-    "drake_samples": [11],
+    "drake_samples": [6, 11],  # limited-memory Hessian: 21 samples take about 57 s (loaded machine)
     "dymos_segments": [3],
     "reference_N": [641, 1281],
     "repeats": 3,
@@ -176,6 +176,9 @@ def not_run_reason(tool: str, objective: str) -> str | None:
         return NO_BUILD[tool]
     if tool == "rockit (default)" and objective != "tension":
         return "not applicable: J2 needs T', which piecewise-constant controls do not have"
+    if tool == "Drake" and objective != "tension":
+        return ("not run: with the limited-memory Hessian of Drake's IPOPT, J2 at 11 samples did not finish within "
+                "90 s (J1: 4 s; measured on a loaded machine)")
     if tool == "GEKKO" and objective != "tension":
         return ("not run: the GEKKO J2 build (tensions as states, free rates) is not validated: at 11 points it "
                 "returned J2 = 0.0059 where the other tools give 17.8 to 22.6 at their coarsest sizes, a formulation difference not yet explained")
