@@ -127,6 +127,7 @@ PEER_CASES = [
     ("rockit (order=1)", "tension", 10), ("rockit (order=1)", "tension_rate", 10), ("rockit (default)", "tension", 10),
     ("Pyomo.DAE", "tension", 6), ("Pyomo.DAE", "tension_rate", 6), ("GEKKO", "tension", 11),
     ("Drake", "tension", 6),
+    pytest.param("dymos", "tension", 2, marks=pytest.mark.slow),  # SLSQP: about 15 s for 2 and 4 segments
 ]
 
 

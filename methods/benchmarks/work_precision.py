@@ -33,8 +33,11 @@ Points (each a fresh child process, threads pinned to 1, ``common.run_child``):
   (``peers.build_pyomo_dae``); for J2 the tensions are differential variables
   (``DerivativeVar``) and their rates the free controls. Solved through ``cyipopt``
   (PyNumero route, NL file written once).
-- ``GEKKO``, ``Drake``, ``dymos``: optional (``bash scripts/bootstrap.sh --peers`` installs
-  them); a missing package is a row "not installed (...)".
+- ``GEKKO`` (``build_gekko``; J1 only), ``Drake`` (``build_drake``; J1 only) and ``dymos``
+  (``build_dymos``): optional (``bash scripts/bootstrap.sh --peers`` installs them); a
+  missing package is a row "not installed (...)", a pair not run a row with its reason
+  (``not_run_reason``). Their solvers are not ours: GEKKO's bundled IPOPT uses MA27, Drake's
+  SPRAL with a limited-memory Hessian, dymos SLSQP.
 
 Sizes are per tool: ``nodes`` for ours, ``rockit_intervals``, ``pyomo_dae_elements``, ... .
 ``tools`` selects the tools, ``objectives`` the objectives.
@@ -82,7 +85,7 @@ DEFAULTS: dict = {
     "pyomo_dae_elements": [3, 6, 12, 24, 48, 96],
     "gekko_points": [11, 21, 41],  # GEKKO solves 41 points in about 9 s (loaded machine)
     "drake_samples": [6, 11],  # limited-memory Hessian: 21 samples take about 57 s (loaded machine)
-    "dymos_segments": [3],
+    "dymos_segments": [3, 6],  # SLSQP (dense): 5 s and 31 s for J1 (loaded machine)
     "reference_N": [641, 1281],
     "repeats": 3,
     "budget_s": 3.0,
@@ -151,7 +154,7 @@ def _peer_method(tool: str, opts) -> str:
             "Pyomo.DAE": f"collocation LAGRANGE-RADAU ncp={d}",
             "GEKKO": "IMODE 6, NODES=3 (orthogonal collocation), IPOPT",
             "Drake": "DirectCollocation (Hermite-Simpson), IPOPT",
-            "dymos": "Radau pseudospectral, order 3, ScipyOptimizeDriver SLSQP"}[tool]
+            "dymos": f"Radau, order {d}, ScipyOptimizeDriver SLSQP"}[tool]
 
 
 def missing_reason(tool: str) -> str | None:
@@ -165,9 +168,7 @@ def missing_reason(tool: str) -> str | None:
 
 
 #: peers installed but without a build of the CDPR problem here (a row with the reason)
-NO_BUILD = {
-    "dymos": "installed, but no dymos build of the CDPR problem is written yet",
-}
+NO_BUILD: dict = {}
 
 
 def not_run_reason(tool: str, objective: str) -> str | None:
@@ -212,6 +213,8 @@ def measure_point(task: Mapping) -> dict:
         return _measure_gekko(task)
     if tool == "Drake":
         return _measure_drake(task)
+    if tool == "dymos":
+        return _measure_dymos(task)
     raise ValueError(f"no build for peer tool {tool!r}")
 
 
@@ -667,6 +670,105 @@ def _measure_drake(task):
             "n_con": int(sum(c.evaluator().num_constraints() for c in prog.GetAllConstraints())),
             "N_points": int(task["size"]), "status": str(res.get_solution_result()), "success": bool(res.is_success()),
             "iterations": None, "cost": float(res.get_optimal_cost()), "ipopt_status": int(det.status)}
+
+
+def build_dymos(ocp, objective: str, n_segments: int, order: int, tol: float, max_iter: int):
+    """The CDPR OCP in dymos (OpenMDAO): a ``Radau`` transcription of ``n_segments`` segments of
+    transcription order ``order``, the ODE an OpenMDAO component vectorised over the nodes with
+    complex-step partials (diagonal sparsity), J as a quadrature state q' = L; for J2 the ODE
+    takes the tensions' rates (dymos' control rates). Driver: ``ScipyOptimizeDriver`` (SLSQP):
+    IPOPT would need pyoptsparse, which has no wheel here. Returns the OpenMDAO problem."""
+    import dymos as dm
+    import numpy as np
+    import openmdao.api as om
+
+    from ..mathops import NUMPY
+
+    nx, nu = ocp.n_x, ocp.n_u
+    rate = objective != "tension"
+
+    class CdprODE(om.ExplicitComponent):
+        def initialize(self):
+            self.options.declare("num_nodes", types=int)
+
+        def setup(self):
+            nn = self.options["num_nodes"]
+            ins = [f"x{i}" for i in range(nx)] + [f"u{j}" for j in range(nu)] + ([f"r{j}" for j in range(nu)] if rate else [])
+            for name in ins:
+                self.add_input(name, shape=(nn,))
+            for i in range(nx):
+                self.add_output(f"f{i}", shape=(nn,))
+            self.add_output("L", shape=(nn,))
+            ar = np.arange(nn)
+            self.declare_partials("*", "*", rows=ar, cols=ar, method="cs")
+
+        def compute(self, inputs, outputs):
+            x = [inputs[f"x{i}"] for i in range(nx)]
+            u = [inputs[f"u{j}"] for j in range(nu)]
+            r = [inputs[f"r{j}"] for j in range(nu)] if rate else [0.0] * nu
+            for i, fi in enumerate(ocp.dynamics(0.0, x, u, NUMPY)):
+                outputs[f"f{i}"] = fi
+            outputs["L"] = ocp.lagrange(0.0, x, u, r, NUMPY) + 0.0 * x[0]
+
+    p = om.Problem(reports=False)
+    tx = dm.Radau(num_segments=int(n_segments), order=int(order))
+    phase = dm.Phase(ode_class=CdprODE, transcription=tx)
+    phase.set_time_options(fix_initial=True, fix_duration=True, initial_val=ocp.t0, duration_val=ocp.tf - ocp.t0)
+    for i in range(nx):
+        phase.add_state(f"x{i}", rate_source=f"f{i}", targets=[f"x{i}"], fix_initial=True,
+                        fix_final=ocp.xf[i] is not None)
+    phase.add_state("q", rate_source="L", fix_initial=True)
+    for j in range(nu):
+        phase.add_control(f"u{j}", targets=[f"u{j}"], rate_targets=[f"r{j}"] if rate else None, lower=ocp.u_lb[j],
+                          upper=ocp.u_ub[j], continuity=True, rate_continuity=False)
+    phase.add_objective("q", loc="final")
+    traj = dm.Trajectory()
+    traj.add_phase("phase0", phase)
+    p.model.add_subsystem("traj", traj)
+    p.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", tol=float(tol), maxiter=int(max_iter), disp=False)
+    p.model.linear_solver = om.DirectSolver()
+    p.setup(force_alloc_complex=True)
+    xf = [a if b is None else b for a, b in zip(ocp.x0, ocp.xf)]
+    p.set_val("traj.phase0.t_initial", ocp.t0)
+    p.set_val("traj.phase0.t_duration", ocp.tf - ocp.t0)
+    for i in range(nx):  # Eq. 3: states linear between the boundary values, constant controls
+        p.set_val(f"traj.phase0.states:x{i}", phase.interp(f"x{i}", [ocp.x0[i], xf[i]]))
+    p.set_val("traj.phase0.states:q", phase.interp("q", [0.0, 0.0]))
+    for j in range(nu):
+        p.set_val(f"traj.phase0.controls:u{j}", phase.interp(f"u{j}", [ocp.u_guess[j], ocp.u_guess[j]]))
+    return p
+
+
+def _measure_dymos(task):
+    import dymos as dm
+
+    ocp = _problem(task["objective"])
+    opts = _ipopt_options(task["tolerances"])
+    p, tb, _ = timed(lambda: build_dymos(ocp, task["objective"], int(task["size"]), int(task["ncp"]), opts["tol"],
+                                         opts["max_iter"]))
+    p.final_setup()
+    names = ([f"traj.phase0.states:x{i}" for i in range(ocp.n_x)] + ["traj.phase0.states:q"]
+             + [f"traj.phase0.controls:u{j}" for j in range(ocp.n_u)])
+    start = {k: p.get_val(k).copy() for k in names}
+
+    class R:
+        pass
+
+    def solve():  # from the same initial guess every time
+        for k, v in start.items():
+            p.set_val(k, v)
+        failed = dm.run_problem(p, run_driver=True, simulate=False, make_plots=False)
+        out = R()
+        out.failed = failed
+        return out
+
+    tim = time_solves(solve, task["repeats"], task["budget_s"], task["single_solve_above_s"])
+    res = tim.pop("result")
+    tim.pop("series")
+    ok = not (res.failed if isinstance(res.failed, bool) else not getattr(res.failed, "success", True))
+    return {**tim, "t_build_s": tb, "N_points": int(task["size"]) * int(task["ncp"]) + 1,
+            "status": "Optimization terminated successfully" if ok else "failed", "success": bool(ok),
+            "iterations": int(p.driver.iter_count), "cost": float(p.get_val("traj.phase0.timeseries.q")[-1, 0])}
 
 
 # --- in the parent --------------------------------------------------------------------
