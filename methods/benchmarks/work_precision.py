@@ -74,7 +74,7 @@ DEFAULTS: dict = {
     "tolerances": "tight",
     "tools": list(TOOLS),
     "methods": list(FIXED_METHODS),
-    "nodes": [10, 20, 40, 80, 160, 320],
+    "nodes": [10, 20, 40, 80, 160],
     "lgr_single_max": 40,  # single-segment LGR up to this N; segmented above
     "lgr_points_per_segment": 10,
     "adaptive_methods": list(ADAPTIVE_METHODS),
