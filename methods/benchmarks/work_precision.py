@@ -108,7 +108,8 @@ def options(given: Mapping | None = None) -> dict:
     bad = sorted(set(opts["objectives"]) - set(DENSE))
     if bad:
         raise ValueError(f"work_precision: unknown objective '{bad[0]}'; allowed: {', '.join(DENSE)}")
-    bad = sorted(set(opts["methods"]) - set(FIXED_METHODS)) + sorted(set(opts["adaptive_methods"]) - set(ADAPTIVE_METHODS))
+    bad = (sorted(set(opts["methods"]) - set(FIXED_METHODS))
+           + sorted(set(opts["adaptive_methods"]) - set(ADAPTIVE_METHODS)))
     if bad:
         raise ValueError(f"work_precision: unknown method '{bad[0]}'")
     if len(opts["reference_N"]) != 2:
@@ -182,7 +183,8 @@ def not_run_reason(tool: str, objective: str) -> str | None:
                 "90 s (J1: 4 s; measured on a loaded machine)")
     if tool == "GEKKO" and objective != "tension":
         return ("not run: the GEKKO J2 build (tensions as states, free rates) is not validated: at 11 points it "
-                "returned J2 = 0.0059 where the other tools give 17.8 to 22.6 at their coarsest sizes, a formulation difference not yet explained")
+                "returned J2 = 0.0059 where the other tools give 17.8 to 22.6 at their coarsest sizes, a formulation "
+                "difference not yet explained")
     return None
 
 
@@ -396,7 +398,8 @@ def build_pyomo_dae_j2(ocp, nfe: int, ncp: int):
         return cache[t]
 
     first = lambda t: t == m.t.first()  # noqa: E731 - Radau collocation has no equation at t0
-    m.ode = pyo.Constraint(m.t, m.X, rule=lambda m, t, i: pyo.Constraint.Skip if first(t) else m.dx[t, i] == rhs(t)[0][i])
+    m.ode = pyo.Constraint(m.t, m.X,
+                           rule=lambda m, t, i: pyo.Constraint.Skip if first(t) else m.dx[t, i] == rhs(t)[0][i])
     m.rate = pyo.Constraint(m.t, m.U, rule=lambda m, t, j: pyo.Constraint.Skip if first(t) else m.du[t, j] == m.w[t, j])
     m.quad = pyo.Constraint(m.t, rule=lambda m, t: pyo.Constraint.Skip if first(t) else m.dq[t] == rhs(t)[1])
     m.obj = pyo.Objective(expr=m.q[m.t.last()], sense=pyo.minimize)
@@ -474,7 +477,8 @@ def _measure_pyomo_dae(task):
 def build_gekko(ocp, objective: str, n_points: int, ipopt_options: dict):
     """The CDPR OCP in GEKKO (``remote=False``: its local APMonitor executable): IMODE 6
     (simultaneous dynamic optimisation), NODES = 3 collocation points per time step, IPOPT
-    (SOLVER = 3; its bundled build, linear solver MA27) with the project's tolerances. Returns (model, the cost's quadrature state).
+    (SOLVER = 3; its bundled build, linear solver MA27) with the project's tolerances.
+    Returns (model, the cost's quadrature state).
 
     Controls: for J1 ``MV``s with linear interpolation between the time points
     (``MV_TYPE = 1``, continuous piecewise linear, the order of ours); for J2 the tensions are
@@ -595,7 +599,8 @@ def _drake_system(ocp, order: int):
 def build_drake(ocp, objective: str, n_samples: int, ipopt_options: dict):
     """The CDPR OCP through Drake's ``DirectCollocation`` (Hermite-Simpson: cubic states,
     first-order-hold inputs, the running cost integrated by Drake's rule over the knots) with a
-    fixed, uniform time step, solved by Drake's IPOPT (SPRAL, limited-memory Hessian: see below). For J1 the input is the control; for J2
+    fixed, uniform time step, solved by Drake's IPOPT (SPRAL, limited-memory Hessian: see below).
+    For J1 the input is the control; for J2
     the tensions are states and their rates the input (J2 = 1/2 int |T'|^2 needs the rate).
     Returns (program, dircol)."""
     import numpy as np
@@ -693,7 +698,8 @@ def build_dymos(ocp, objective: str, n_segments: int, order: int, tol: float, ma
 
         def setup(self):
             nn = self.options["num_nodes"]
-            ins = [f"x{i}" for i in range(nx)] + [f"u{j}" for j in range(nu)] + ([f"r{j}" for j in range(nu)] if rate else [])
+            ins = ([f"x{i}" for i in range(nx)] + [f"u{j}" for j in range(nu)]
+                   + ([f"r{j}" for j in range(nu)] if rate else []))
             for name in ins:
                 self.add_input(name, shape=(nn,))
             for i in range(nx):
@@ -740,6 +746,16 @@ def build_dymos(ocp, objective: str, n_segments: int, order: int, tol: float, ma
 
 
 def _measure_dymos(task):
+    import contextlib
+    import tempfile
+
+    # OpenMDAO and dymos write their outputs (a "<name>_out" directory, the solution recording)
+    # into the working directory: a temporary one, removed afterwards
+    with tempfile.TemporaryDirectory(prefix="work_precision_dymos_") as tmp, contextlib.chdir(tmp):
+        return _measure_dymos_here(task)
+
+
+def _measure_dymos_here(task):
     import dymos as dm
 
     ocp = _problem(task["objective"])
