@@ -78,11 +78,13 @@ DEFAULTS: dict = {
     "lgr_single_max": 40,  # single-segment LGR up to this N; segmented above
     "lgr_points_per_segment": 10,
     "adaptive_methods": list(ADAPTIVE_METHODS),
-    "mesh_tols": [1e-3, 1e-5, 1e-7],
+    # 1e-7 is left out of the default: the loop alone took over 60 s (J1) and 150 s (J2) per
+    # method on a loaded machine, against 16-28 s at 1e-5 (J2)
+    "mesh_tols": [1e-3, 1e-5],
     "mesh_max_iter": 30,
     "ncp": 3,  # Radau points per element/interval of the peers (rockit degree, Pyomo.DAE ncp)
-    "rockit_intervals": [5, 10, 20, 40, 80, 160],
-    "pyomo_dae_elements": [3, 6, 12, 24, 48, 96],
+    "rockit_intervals": [5, 10, 20, 40, 80],
+    "pyomo_dae_elements": [3, 6, 12, 24, 48],
     "gekko_points": [11, 21, 41],  # GEKKO solves 41 points in about 9 s (loaded machine)
     "drake_samples": [6, 11],  # limited-memory Hessian: 21 samples take about 57 s (loaded machine)
     "dymos_segments": [3, 6],  # SLSQP (dense): 5 s and 31 s for J1 (loaded machine)
@@ -90,7 +92,7 @@ DEFAULTS: dict = {
     "repeats": 3,
     "budget_s": 3.0,
     "single_solve_above_s": 2.0,
-    "timeout_s": 300.0,
+    "timeout_s": 120.0,  # per point (the N = 1281 reference takes about 50 s)
 }
 
 COLUMNS = (
