@@ -15,6 +15,7 @@ min_version("9.0")
 configfile: "workflow/config/config.yaml"
 
 
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/tables.smk"

@@ -27,7 +27,7 @@ TOP_KEYS = {"problem", "results", "repeats", "timeout_s", "node_caps", "sweeps",
             "repeat_budget_s", "allow_results_outside", "batch_s", "variants", "sensitivity", "equal_accuracy",
             "robustness",  # the study of workflow/rules/robustness.smk
             "findings", "quiet_timing",  # findings.md's optional inputs; the quiet timings' options
-            "scaling", "peers", "breakdown"}  # the last three: benchmark options (workflow/rules/benchmarks.smk)
+            "scaling", "peers", "breakdown", "work_precision"}  # the last four: benchmark options (workflow/rules/benchmarks.smk)
 #: the largest finite per-cell limit (seconds), as on the command line; .inf means no limit
 MAX_LIMIT_S = 1e6
 SWEEP_AXES = {
