@@ -57,8 +57,11 @@ rule mesh_history_build:
 # Hermite-Simpson mesh of 1280 intervals and, for its own accuracy, one of 640.
 EQ_OBJECTIVES = ("tension", "tension_rate")
 # Both can be set in the config (`equal_accuracy: {mesh_tols: [...], reference_N: [coarse, fine]}`),
-# e.g. to try the rules on a reduced configuration; these are the full run's.
-EQ_TOLS = tuple((config.get("equal_accuracy") or {}).get("mesh_tols", ("1e-2", "1e-3", "1e-4", "1e-5", "1e-6", "1e-7", "1e-8")))
+# e.g. to try the rules on a reduced configuration; these are the full run's. The mesh
+# tolerances stop at 1e-6: measured on this 2-core machine (full run, --cores 2), lgr_adaptive
+# on J2 took 26 s at 1e-5 (N_final 178), 107 s at 1e-6 (454 nodes, 31 meshes) and had not
+# finished after 13 min at 1e-7 (J1 at 1e-8: over 5 min); add "1e-7", "1e-8" to measure them.
+EQ_TOLS = tuple((config.get("equal_accuracy") or {}).get("mesh_tols", ("1e-2", "1e-3", "1e-4", "1e-5", "1e-6")))
 EQ_REF_N = tuple((config.get("equal_accuracy") or {}).get("reference_N", (641, 1281)))
 EQ_FIXED = [
     f"{RES}/{CELL_PATH}".format(**c)
