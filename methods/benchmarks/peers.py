@@ -212,6 +212,28 @@ def build_pyomo_dae(ocp, nfe: int, ncp: int):
     return m, T
 
 
+
+def pynumero_solve(asl, problem, counter):
+    """A solve of a PyNumero (cyipopt) problem from the model's initial point, as the timed
+    callable of ``time_solves``: a record with solver_time_s, status, cost and iterations."""
+    from types import SimpleNamespace
+
+    from ..backends.pyomo_ipopt import _status_name, floating_point_environment_kept
+
+    x0 = asl.get_primals().copy()
+
+    def solve():
+        counter.iterations = -1
+        t = time.perf_counter()
+        with floating_point_environment_kept():
+            x, info = problem.solve(x0.copy())
+        elapsed = time.perf_counter() - t
+        asl.set_primals(x)
+        return SimpleNamespace(solver_time_s=elapsed, status=_status_name(info["status_msg"]),
+                               cost=float(asl.evaluate_objective()), iterations=counter.iterations)
+
+    return solve
+
 def _measure_pyomo_dae(task):
     import pyomo.environ as pyo
 
@@ -259,20 +281,7 @@ def _measure_pyomo_dae(task):
             r.iterations = counter.iterations
             return r
     else:
-        x0 = asl.get_primals().copy()
-
-        def solve():
-            counter.iterations = -1
-            t = time.perf_counter()
-            with floating_point_environment_kept():
-                x, info = problem.solve(x0.copy())
-            r = R()
-            r.solver_time_s = time.perf_counter() - t
-            asl.set_primals(x)
-            r.status = _status_name(info["status_msg"])
-            r.cost = float(asl.evaluate_objective())
-            r.iterations = counter.iterations
-            return r
+        solve = pynumero_solve(asl, problem, counter)
 
     tim = time_solves(solve, task["repeats"], task["budget_s"], task["single_solve_above_s"])
     res = tim.pop("result")

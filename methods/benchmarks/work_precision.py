@@ -429,8 +429,8 @@ def _measure_pyomo_dae(task):
     from pyomo.contrib.pynumero.interfaces.cyipopt_interface import CyIpoptNLP
     from pyomo.contrib.pynumero.interfaces.pyomo_nlp import PyomoNLP as AslNLP
 
-    from ..backends.pyomo_ipopt import CONVERGED, _IterationCounter, _status_name, floating_point_environment_kept
-    from .peers import build_pyomo_dae
+    from ..backends.pyomo_ipopt import CONVERGED, _IterationCounter, floating_point_environment_kept
+    from .peers import build_pyomo_dae, pynumero_solve
 
     ocp = _problem(task["objective"])
     opts = _ipopt_options(task["tolerances"])
@@ -450,24 +450,7 @@ def _measure_pyomo_dae(task):
         return m, T, asl, problem
 
     (m, T, asl, problem), tb, _ = timed(build)
-    x0 = asl.get_primals().copy()
-
-    class R:
-        pass
-
-    def solve():
-        counter.iterations = -1
-        t = time.perf_counter()
-        with floating_point_environment_kept():
-            x, info = problem.solve(x0.copy())
-        r = R()
-        r.solver_time_s = time.perf_counter() - t
-        asl.set_primals(x)
-        r.status = _status_name(info["status_msg"])
-        r.cost = float(asl.evaluate_objective())
-        r.iterations = counter.iterations
-        return r
-
+    solve = pynumero_solve(asl, problem, counter)
     tim = time_solves(solve, task["repeats"], task["budget_s"], task["single_solve_above_s"])
     res = tim.pop("result")
     tim.pop("series")
