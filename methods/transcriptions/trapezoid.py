@@ -73,10 +73,7 @@ class Trapezoid(QuadratureOption, Transcription):
         self._path_constraints(nlp, g, "path", t, X, U)
         J = None
         if L is not None and self.quadrature_rule == "nodes":
-            h = span * dtau
-            slopes = [(U[k + 1] - U[k]) / h for k in range(N - 1)]
-            rates = [slopes[0]] + [(slopes[k - 1] + slopes[k]) / 2 for k in range(1, N - 1)] + [slopes[-1]]
-            J = node_sum(L, h, t, X, U, rates)
+            J = _node_quadrature(L, span * dtau, t, X, U)
         elif L is not None:
             def term(xk, xk1, uk, uk1, tk, tk1, *rest):
                 h = scalar(span_of(rest) * dtau)
@@ -110,10 +107,7 @@ class Trapezoid(QuadratureOption, Transcription):
         self._path_constraints(nlp, g, "path", t, X, U)
         J = None
         if L is not None and self.quadrature_rule == "nodes":
-            h = span * dtau
-            slopes = [(U[k + 1] - U[k]) / h for k in range(N - 1)]
-            rates = [slopes[0]] + [(slopes[k - 1] + slopes[k]) / 2 for k in range(1, N - 1)] + [slopes[-1]]
-            J = node_sum(L, h, t, X, U, rates)
+            J = _node_quadrature(L, span * dtau, t, X, U)
         elif L is not None:
             h = span * dtau
             J = 0.0
@@ -133,6 +127,15 @@ class Trapezoid(QuadratureOption, Transcription):
         xs = PPoly(np.stack([(F[1:] - F[:-1]) / (2 * h), F[:-1], X[:-1]]), t)
         us = PPoly(np.stack([(U[1:] - U[:-1]) / h, U[:-1]]), t)
         return _piecewise_trajectory(self.name, ocp.t0, tf, t, t, X.T, U.T, xs, us)
+
+
+def _node_quadrature(L, h, t, X, U):
+    """Eq. 2 on the trapezoid's nodes: the control rate at a node is the mean of the slopes of
+    its two intervals (the one slope at either end)."""
+    n = len(t)
+    slopes = [(U[k + 1] - U[k]) / h for k in range(n - 1)]
+    rates = [slopes[0]] + [(slopes[k - 1] + slopes[k]) / 2 for k in range(1, n - 1)] + [slopes[-1]]
+    return node_sum(L, h, t, X, U, rates)
 
 
 def node_sum(L, h, t, X, U, rates):
