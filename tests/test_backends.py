@@ -235,11 +235,13 @@ def test_result_is_consistent_and_repeatable(backend):
 
 
 def test_pyomo_solverfactory_path_matches_the_reuse_path():
-    """SolverFactory('cyipopt').solve(model) and the prepared CyIpoptNLP give the same solve."""
-    from methods.backends.pyomo_ipopt import PyomoIpopt
+    """SolverFactory('cyipopt').solve(model) and the prepared CyIpoptNLP give the same solve
+    (the SolverFactory path solves the unscaled NLP, so the reuse path is compared unscaled)."""
+    from methods.backends.pyomo_ipopt import PyomoIpopt, PyomoPrepared
 
     tr = transcription("hermite_simpson", "tension")
-    fast = prepared("pyomo_ipopt", "hermite_simpson", "tension").solve()
+    fast_prep = prepared("pyomo_ipopt", "hermite_simpson", "tension")
+    fast = PyomoPrepared(fast_prep.nlp, solver_options("tight", "ipopt"), scaling=False).solve()
     plain_prep = PyomoIpopt(reuse=False).prepare(tr)
     plain, again = plain_prep.solve(), plain_prep.solve()
     assert plain.status == fast.status == "Solve_Succeeded"

@@ -1,4 +1,10 @@
-"""``casadi_ipopt``: the NLP on CasADi SX (expanded), solved by CasADi's bundled IPOPT, exact Hessian."""
+"""``casadi_ipopt``: the NLP on CasADi SX (expanded), solved by CasADi's bundled IPOPT, exact Hessian.
+
+IPOPT sees the NLP in bounds-scaled variables (``methods.backends.scaling``): CasADi's IPOPT has
+no user-scaling callback, so the change of variables w = d v + c is substituted into f and g
+(and into the derivatives the transcription's structure built), and the solution and the bound
+multipliers are mapped back. The cost, g and the constraint multipliers are the NLP's own.
+"""
 
 from __future__ import annotations
 
@@ -7,38 +13,86 @@ import numpy as np
 
 from .base import IPOPT_COMMON, Backend, Prepared, SolveResult, solver_options
 from .casadi_nlp import CasadiNLP
+from .scaling import SCALE_VARIABLES, VariableScaling
+
+
+def _scaled(prob: dict, derivs: dict | None, sc: VariableScaling) -> tuple[dict, dict]:
+    """The problem and its derivative Functions in v, with w = d v + c substituted.
+
+    grad_v f = d * grad_w f, J_v = J_w diag(d), H_v = diag(d) H_w diag(d) (the upper triangle
+    stays the upper triangle): the same derivatives as differentiating the substituted problem.
+    """
+    n = prob["x"].numel()
+    v = ca.SX.sym("v", n)
+    d, c = ca.DM(sc.d), ca.DM(sc.c)
+    w = d * v + c
+    fg = ca.Function("fg_w", [prob["x"]], [prob["f"], prob["g"]])
+    f_v, g_v = fg(w)
+    if not derivs:
+        return {"x": v, "f": f_v, "g": g_v}, {}
+    p = ca.SX.sym("p", 0)
+    lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", prob["g"].numel())
+    f, grad = derivs["grad_f"](w, p)
+    g, jac = derivs["jac_g"](w, p)
+    hess = derivs["hess_lag"](w, p, lam_f, lam_g)
+    D = ca.diag(d)
+    return {"x": v, "f": f_v, "g": g_v}, {
+        "grad_f": ca.Function("nlp_grad_f", [v, p], [f, d * grad], ["x", "p"], ["f", "grad_f_x"]),
+        "jac_g": ca.Function("nlp_jac_g", [v, p], [g, ca.mtimes(jac, D)], ["x", "p"], ["g", "jac_g_x"]),
+        "hess_lag": ca.Function("nlp_hess_l", [v, p, lam_f, lam_g], [ca.mtimes(D, ca.mtimes(hess, D))],
+                                ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"]),
+    }
 
 
 class CasadiPrepared(Prepared):
-    def __init__(self, nlp: CasadiNLP, options: dict):
+    """``scaling``: IPOPT works in bounds-scaled variables (default ``scaling.SCALE_VARIABLES``)."""
+
+    def __init__(self, nlp: CasadiNLP, options: dict, scaling: bool | None = None):
         self.nlp = nlp
         prob = nlp.problem()
-        opts = {"ipopt": {**IPOPT_COMMON, **options}, "print_time": False, "record_time": True, "error_on_fail": False}
+        self.lbx, self.ubx, self.x0 = nlp.bounds()
+        self.lbg, self.ubg = nlp.constraint_bounds()
+        scale = SCALE_VARIABLES if scaling is None else scaling
+        self.scaling = VariableScaling.from_bounds(self.lbx, self.ubx, self.x0) if scale else None
+        ipopt = {**IPOPT_COMMON, **options}
         # derivatives built block by block where the transcription declared its structure
         # (nlp.structure); else nlpsol differentiates the whole problem
-        opts.update(nlp.structured_derivatives() or {})
-        self.solver = ca.nlpsol("solver", "ipopt", prob, opts)
+        derivs = nlp.structured_derivatives()
+        solver_prob = prob
+        if self.scaling is not None:
+            ipopt = self.scaling.ipopt_options(ipopt)
+            solver_prob, derivs = _scaled(prob, derivs, self.scaling)
+        opts = {"ipopt": ipopt, "print_time": False, "record_time": True, "error_on_fail": False}
+        opts.update(derivs or {})
+        self.solver = ca.nlpsol("solver", "ipopt", solver_prob, opts)
         # IPOPT reports f and g at its last iterate; honor_original_bounds then moves x back
         # inside the bounds (~1e-8). Evaluate both at the x returned, as the Pyomo back end does.
         self.fg = ca.Function("fg", [prob["x"]], [prob["f"], prob["g"]])
         self._prob = prob
         self._kkt = None  # grad f and the sparse Jacobian of g, built at the first KKT check
-        self.lbx, self.ubx, self.x0 = nlp.bounds()
-        self.lbg, self.ubg = nlp.constraint_bounds()
+        sc = self.scaling
+        self._solver_bounds = ((self.x0, self.lbx, self.ubx) if sc is None else
+                               (sc.to_scaled(self.x0), sc.to_scaled(self.lbx), sc.to_scaled(self.ubx)))
 
     def solve(self) -> SolveResult:
-        sol = self.solver(x0=self.x0, lbx=self.lbx, ubx=self.ubx, lbg=self.lbg, ubg=self.ubg)
+        x0, lbx, ubx = self._solver_bounds
+        sol = self.solver(x0=x0, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg)
         st = self.solver.stats()
-        f, g = self.fg(sol["x"])
+        w, lam_x = np.asarray(sol["x"]).ravel(), np.asarray(sol["lam_x"]).ravel()
+        extra = {}
+        if self.scaling is not None:
+            w, lam_x = self.scaling.solution(w, self.lbx, self.ubx), self.scaling.bound_multipliers(lam_x)
+            extra = self.scaling.describe()
+        f, g = self.fg(w)
         return SolveResult(
-            w=np.asarray(sol["x"]).ravel(),
+            w=w,
             cost=float(f),
             g=np.asarray(g).ravel(),
             status=str(st.get("return_status", "unknown")),
             converged=bool(st.get("success", False)),
             iterations=int(st.get("iter_count", -1)),
             solver_time_s=float(st["t_wall_total"]) if "t_wall_total" in st else None,
-            lam_g=np.asarray(sol["lam_g"]).ravel(), lam_x=np.asarray(sol["lam_x"]).ravel(),
+            lam_g=np.asarray(sol["lam_g"]).ravel(), lam_x=lam_x, extra=extra,
         )
 
     def kkt_data(self, res: SolveResult) -> dict:

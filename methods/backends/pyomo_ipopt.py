@@ -18,6 +18,12 @@ IPOPT's iteration count is not in cyipopt's result, so an ``intermediate`` callb
 the last ``iter_count`` IPOPT reports (the number IPOPT prints as "Number of Iterations").
 ``solver_time_s`` is the wall time of IPOPT's own solve call (function evaluations in ASL
 included, Pyomo's model handling excluded), as ``SolverFactory`` reports it.
+
+On the reuse path IPOPT sees the NLP in the bounds-scaled variables of ``casadi_ipopt``
+(``methods.backends.scaling``, the same d, c and ``bound_relax_factor``): ``ScaledCyIpoptNLP``
+maps v to w = d v + c before every ASL evaluation and scales the gradient, the Jacobian's
+columns and the Hessian by d. The SolverFactory path is Pyomo's plain user path and solves the
+unscaled NLP (its records say so).
 """
 
 from __future__ import annotations
@@ -31,6 +37,7 @@ import numpy as np
 
 from .base import IPOPT_COMMON, Backend, Prepared, SolveResult, solver_options
 from .pyomo_nlp import PyomoNLP
+from .scaling import SCALE_VARIABLES, VariableScaling
 
 
 def _libm():
@@ -101,13 +108,68 @@ class _IterationCounter:
         return True
 
 
+def _scaled_cyipopt_nlp(asl, d: np.ndarray, c: np.ndarray, intermediate_callback):
+    """PyNumero's ``CyIpoptNLP`` on ``asl`` in the variables v, w = d v + c (ASL order).
+
+    IPOPT calls it with v; every evaluation goes to ASL at w, and the derivatives are those of
+    the substituted problem: grad_v f = d grad_w f, J_v = J_w diag(d), H_v = diag(d) H_w diag(d).
+    ``CyIpoptNLP``'s point cache holds w, so ``PyomoPrepared._set_point`` stays truthful.
+    """
+    from pyomo.contrib.pynumero.interfaces.cyipopt_interface import CyIpoptNLP
+
+    class ScaledCyIpoptNLP(CyIpoptNLP):
+        def __init__(self):
+            self._d, self._c = d, c
+            super().__init__(asl, intermediate_callback=intermediate_callback)
+            self._jac_d = d[self._jac_g.col]
+            if self._hessian_available:
+                rows, cols = super().hessianstructure()
+                self._hess_d = d[rows] * d[cols]
+
+        def _w(self, v):
+            return self._d * np.asarray(v, dtype=float) + self._c
+
+        def x_init(self):
+            return (super().x_init() - self._c) / self._d
+
+        def x_lb(self):
+            return (super().x_lb() - self._c) / self._d
+
+        def x_ub(self):
+            return (super().x_ub() - self._c) / self._d
+
+        def objective(self, v):
+            return super().objective(self._w(v))
+
+        def gradient(self, v):
+            return self._d * super().gradient(self._w(v))
+
+        def constraints(self, v):
+            return super().constraints(self._w(v))
+
+        def jacobian(self, v):
+            return super().jacobian(self._w(v)) * self._jac_d
+
+        def hessian(self, v, y, obj_factor):
+            return super().hessian(self._w(v), y, obj_factor) * self._hess_d
+
+    return ScaledCyIpoptNLP()
+
+
 class PyomoPrepared(Prepared):
-    def __init__(self, nlp: PyomoNLP, options: dict, reuse: bool = True):
+    """``scaling``: IPOPT works in bounds-scaled variables on the reuse path (default
+    ``scaling.SCALE_VARIABLES``; the SolverFactory path never scales)."""
+
+    def __init__(self, nlp: PyomoNLP, options: dict, reuse: bool = True, scaling: bool | None = None):
         self.nlp = nlp
         self.reuse = reuse
-        self.options = {**IPOPT_COMMON, **options}
         self.lbx, self.ubx, self.x0 = nlp.bounds()
         self.lbg, self.ubg = nlp.constraint_bounds()
+        scale = (SCALE_VARIABLES if scaling is None else scaling) and reuse
+        self.scaling = VariableScaling.from_bounds(self.lbx, self.ubx, self.x0) if scale else None
+        self.options = {**IPOPT_COMMON, **options}
+        if self.scaling is not None:
+            self.options = self.scaling.ipopt_options(self.options)
         self._counter = _IterationCounter()
         if reuse:
             self._prepare_reuse()
@@ -170,11 +232,18 @@ class PyomoPrepared(Prepared):
         from pyomo.contrib.pynumero.interfaces.cyipopt_interface import CyIpoptNLP
 
         self._build_asl()
-        self.problem = CyIpoptNLP(self.asl, intermediate_callback=self._counter)
-        for k, v in self.options.items():
-            self.problem.add_option(k, v)
         self._x0_asl = np.empty(self.nlp.n_var)
         self._x0_asl[self.var_idx] = self.x0
+        sc = self.scaling
+        if sc is None:
+            self.problem = CyIpoptNLP(self.asl, intermediate_callback=self._counter)
+        else:
+            self._d_asl, self._c_asl = np.empty(self.nlp.n_var), np.empty(self.nlp.n_var)
+            self._d_asl[self.var_idx], self._c_asl[self.var_idx] = sc.d, sc.c
+            self.problem = _scaled_cyipopt_nlp(self.asl, self._d_asl, self._c_asl, self._counter)
+            self._x0_asl = (self._x0_asl - self._c_asl) / self._d_asl  # IPOPT starts from v0
+        for k, v in self.options.items():
+            self.problem.add_option(k, v)
 
     def _set_point(self, x: np.ndarray) -> None:
         """Move PyNumero's NLP to x (ASL order), keeping CyIpoptNLP's point cache truthful:
@@ -191,6 +260,12 @@ class PyomoPrepared(Prepared):
             x, info = self.problem.solve(self._x0_asl.copy())
         solver_time = time.perf_counter() - t
         x = np.asarray(x, dtype=float)
+        sc, extra = self.scaling, {}
+        if sc is not None:  # v -> w, inside the original bounds; z_w = z_v / d
+            w = sc.solution(x[self.var_idx], self.lbx, self.ubx)
+            x = np.empty_like(x)
+            x[self.var_idx] = w
+            extra = sc.describe()
         w = x[self.var_idx]
         # cost and g at the returned x: IPOPT's own obj_val and g are at its last iterate,
         # before honor_original_bounds projects x back into the bounds (~1e-8 apart)
@@ -202,11 +277,13 @@ class PyomoPrepared(Prepared):
         # (methods.kkt) lam_g = mult_g and lam_x = z_U - z_L
         lam_g = np.asarray(info["mult_g"], dtype=float)[self.con_idx] if self.con_idx.size else np.zeros(0)
         lam_x = (np.asarray(info["mult_x_U"], dtype=float) - np.asarray(info["mult_x_L"], dtype=float))[self.var_idx]
+        if sc is not None:
+            lam_x = sc.bound_multipliers(lam_x)
         return SolveResult(
             w=w, cost=cost, g=g, status=status, converged=status in CONVERGED,
             iterations=self._counter.iterations, solver_time_s=solver_time, lam_g=lam_g, lam_x=lam_x,
             extra={"ipopt_status": int(info["status"]), "message": _msg(info["status_msg"]),
-                   "termination_condition": _termination_condition(status)},
+                   "termination_condition": _termination_condition(status), **extra},
         )
 
     # --- the SolverFactory path ------------------------------------------------------

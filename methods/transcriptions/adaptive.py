@@ -115,7 +115,7 @@ class AdaptiveMesh:
             q, t = where[b.name]
             shape = (t.size, -1)
             act = active_set(np.asarray(values[b.name], float).reshape(shape), lam[b.name].reshape(shape),
-                             b.lb.reshape(shape), b.ub.reshape(shape))
+                             b.lb.reshape(shape), b.ub.reshape(shape), times=t)
             series.setdefault(q, []).append((t, act))
         if result.lam_g is not None and result.g is not None:
             lam_g, g = np.asarray(result.lam_g, float), np.asarray(result.g, float)
@@ -126,7 +126,7 @@ class AdaptiveMesh:
                 sl = slice(c.offset, c.offset + c.size)
                 shape = (t.size, -1)
                 act = active_set(g[sl].reshape(shape), lam_g[sl].reshape(shape), c.lb.reshape(shape),
-                                 c.ub.reshape(shape))
+                                 c.ub.reshape(shape), times=t)
                 series.setdefault(q, []).append((t, act))
         samples = [(np.concatenate([t for t, _ in parts]), np.concatenate([a for _, a in parts]))
                    for parts in series.values()]
@@ -195,20 +195,42 @@ JUNCTION_WIDTH = 1.0
 JUNCTION_PIECES = 4
 
 
-def active_set(values, lams, lb, ub) -> np.ndarray:
+def node_spacing(times) -> np.ndarray:
+    """(T,) the time each sample stands for: half the distance between its neighbours (in
+    time order; one-sided at the ends; the mean spacing where samples coincide)."""
+    t = np.asarray(times, float).ravel()
+    if t.size < 2:
+        return np.ones_like(t)
+    order = np.argsort(t, kind="stable")
+    ts = t[order]
+    ext = np.concatenate([[ts[0]], ts, [ts[-1]]])
+    h = 0.5 * (ext[2:] - ext[:-2])
+    h = np.where(h > 0, h, (ts[-1] - ts[0]) / (t.size - 1) if ts[-1] > ts[0] else 1.0)
+    out = np.empty_like(h)
+    out[order] = h
+    return out
+
+
+def active_set(values, lams, lb, ub, times=None) -> np.ndarray:
     """(T, n) booleans: where a bound (or g <= ub) holds as active, judged by its multiplier.
 
     ``values``, ``lams``: (T, n) primal values and multipliers (CasADi's sign convention:
     lam > 0 on an upper bound, < 0 on a lower one); ``lb``, ``ub``: bounds broadcastable to
-    (T, n). Active: |lam| > JUNCTION_REL * max_T |lam| of that component, and |lam| above
-    the distance to the bound its sign points to (an interior point's multiplier is
-    ~ mu / slack, below the slack once the slack is above sqrt(mu))."""
+    (T, n). Active: |lam| above the distance to the bound its sign points to (an interior
+    point's multiplier is ~ mu / slack, below the slack once the slack is above sqrt(mu)),
+    and |lam| / h > JUNCTION_REL * max_T |lam| / h of that component, with h the time each
+    sample stands for (``node_spacing`` of ``times``; 1 without them). A bound's multiplier
+    in a transcription is a quadrature weight times a costate-like density, so on a refined
+    mesh it shrinks with the local spacing: without dividing by h, points of short intervals
+    fall below the relative threshold while the bound is still active."""
     v, lam = np.asarray(values, float), np.asarray(lams, float)
     lb, ub = np.broadcast_to(lb, v.shape), np.broadcast_to(ub, v.shape)
     slack = np.where(lam > 0, ub - v, v - lb)
     slack = np.where(np.isfinite(slack), np.abs(slack), np.inf)
-    big = np.abs(lam).max(axis=0, keepdims=True) if lam.size else lam
-    return (np.abs(lam) > JUNCTION_REL * big) & (np.abs(lam) > slack) & (np.abs(lam) > 0)
+    h = node_spacing(times).reshape(-1, 1) if times is not None else np.ones((v.shape[0], 1))
+    dens = np.abs(lam) / h
+    big = dens.max(axis=0, keepdims=True) if lam.size else dens
+    return (dens > JUNCTION_REL * big) & (np.abs(lam) > slack) & (np.abs(lam) > 0)
 
 
 def junction_intervals(samples, bounds) -> np.ndarray:
