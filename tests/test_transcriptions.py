@@ -450,9 +450,18 @@ def cdpr_key(sign, objective):
 @pytest.mark.slow  # full CDPR solves (a family of them, or several N)
 @pytest.mark.parametrize("sign, objective, method", CDPR_CASES)
 def test_cdpr_solves_and_keeps_the_cables_taut(sign, objective, method):
+    """IPOPT converges (Solve_Succeeded) and the tensions stay at or above 10 N. One exception
+    is allowed, where the optimum is degenerate: under the physical sign J2 collapses to 0 (a
+    whole family of constant-tension plans), and there IPOPT may stop at its acceptable level
+    (measured: single-segment LGR at N = 40 in scaled variables, cost 5e-18, violation 4e-8);
+    the point must still be feasible to 1e-6."""
     for N in CDPR_N:
         s = solved(cdpr_key(sign, objective), method, N)
-        assert s.res.status == "Solve_Succeeded", (N, s.res.status)
+        degenerate = sign == "physical" and objective == "tension_rate"
+        if degenerate and s.res.status == "Solved_To_Acceptable_Level":
+            assert s.nlp.violation(s.res.w, s.res.g) <= 1e-6 and abs(s.res.cost) <= 1e-8, N
+        else:
+            assert s.res.status == "Solve_Succeeded", (N, s.res.status)
         T = s.traj.u_points[list(s.ocp.tension_controls)]
         assert T.min() >= 10.0 - 1e-6, N
 
