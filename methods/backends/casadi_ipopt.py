@@ -21,25 +21,33 @@ def _scaled(prob: dict, derivs: dict | None, sc: VariableScaling) -> tuple[dict,
 
     grad_v f = d * grad_w f, J_v = J_w diag(d), H_v = diag(d) H_w diag(d) (the upper triangle
     stays the upper triangle): the same derivatives as differentiating the substituted problem.
+    Given derivative Functions are wrapped in MX, which calls the SX ones as they are (one call
+    node each) rather than copying their expression graphs into new SX Functions.
     """
     n = prob["x"].numel()
-    v = ca.SX.sym("v", n)
     d, c = ca.DM(sc.d), ca.DM(sc.c)
-    w = d * v + c
+    v = ca.SX.sym("v", n)
     fg = ca.Function("fg_w", [prob["x"]], [prob["f"], prob["g"]])
-    f_v, g_v = fg(w)
+    f_v, g_v = fg(d * v + c)
+    scaled = {"x": v, "f": f_v, "g": g_v}
     if not derivs:
-        return {"x": v, "f": f_v, "g": g_v}, {}
-    p = ca.SX.sym("p", 0)
-    lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", prob["g"].numel())
+        return scaled, {}
+    vm, p = ca.MX.sym("v", n), ca.MX.sym("p", 0)
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", prob["g"].numel())
+    w = d * vm + c
     f, grad = derivs["grad_f"](w, p)
     g, jac = derivs["jac_g"](w, p)
     hess = derivs["hess_lag"](w, p, lam_f, lam_g)
-    D = ca.diag(d)
-    return {"x": v, "f": f_v, "g": g_v}, {
-        "grad_f": ca.Function("nlp_grad_f", [v, p], [f, d * grad], ["x", "p"], ["f", "grad_f_x"]),
-        "jac_g": ca.Function("nlp_jac_g", [v, p], [g, ca.mtimes(jac, D)], ["x", "p"], ["g", "jac_g_x"]),
-        "hess_lag": ca.Function("nlp_hess_l", [v, p, lam_f, lam_g], [ca.mtimes(D, ca.mtimes(hess, D))],
+    # the chain rule on the nonzeros: J_ij d_j and H_ij d_i d_j, one element-wise product each
+    js, hs = derivs["jac_g"].sparsity_out(1), derivs["hess_lag"].sparsity_out(0)
+    jr, jc = js.get_triplet()
+    hr, hc = hs.get_triplet()
+    Dj = ca.DM(js, sc.d[np.asarray(jc, dtype=int)]) if js.nnz() else ca.DM(js)
+    Dh = ca.DM(hs, sc.d[np.asarray(hr, dtype=int)] * sc.d[np.asarray(hc, dtype=int)]) if hs.nnz() else ca.DM(hs)
+    return scaled, {
+        "grad_f": ca.Function("nlp_grad_f", [vm, p], [f, d * grad], ["x", "p"], ["f", "grad_f_x"]),
+        "jac_g": ca.Function("nlp_jac_g", [vm, p], [g, jac * Dj], ["x", "p"], ["g", "jac_g_x"]),
+        "hess_lag": ca.Function("nlp_hess_l", [vm, p, lam_f, lam_g], [hess * Dh],
                                 ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"]),
     }
 

@@ -3,9 +3,10 @@ iteration and CasADi's callback split; log-log slopes over N.
 
     python -m methods.benchmarks.interleaved_slope [--scaled]
 
-``--scaled``: the same NLP in bounds-scaled variables and rows (``variants.CasadiPreparedScaled``,
-``tol = 1e-10``, ``constr_viol_tol`` in original units), to see whether scaling slows the growth
-of the iteration count. A measurement script for docs/performance.md (loaded machines: read the
+The default is the project's ``casadi_ipopt`` (variables scaled from their bounds,
+``methods.backends.scaling``). ``--scaled``: the previous round's measured variant instead, variables
+and rows scaled (``variants.CasadiPreparedScaled``, ``tol = 1e-10``, ``constr_viol_tol`` in
+original units). A measurement script for docs/performance.md (loaded machines: read the
 slopes with care).
 """
 import sys, time, numpy as np
