@@ -69,6 +69,26 @@ def run_one(argv: list[str], log: Path) -> int:
             return 1
 
 
+def _preload(cells: list[dict]) -> None:
+    """Import the cells' back ends and the replay once, here: each cell's forked child then
+    inherits them instead of importing them again (about 0.1 s a cell with CasADi, more with
+    Pyomo; imports are never part of a cell's timings). A name that does not import is left to
+    the cell, which reports it."""
+    from .backends import get_solver
+
+    solvers = {str(c["argv"][c["argv"].index("--solver") + 1]) for c in cells
+               if "--solver" in c["argv"] and c["argv"].index("--solver") + 1 < len(c["argv"])}
+    for name in sorted(solvers):
+        try:
+            get_solver(name)
+        except Exception:  # noqa: BLE001 - the cell itself reports a bad solver
+            pass
+    try:
+        from .physics import replay  # noqa: F401 (MuJoCo and the model, for every CDPR cell)
+    except Exception:  # noqa: BLE001 - a missing MuJoCo is reported by the cells that need it
+        pass
+
+
 def main(argv: list[str]) -> int:
     if len(argv) != 1 or argv[0] in ("-h", "--help"):
         print(f"usage: {PROG} CELLS.json|-\n{__doc__.strip().splitlines()[0]}", file=sys.stderr)
@@ -78,6 +98,7 @@ def main(argv: list[str]) -> int:
     except (OSError, ValueError) as exc:
         print(f"{PROG}: error: cannot read the cells from '{argv[0]}': {exc}", file=sys.stderr)
         return 2
+    _preload(cells)
     failed = []
     for i, cell in enumerate(cells, 1):
         start = time.perf_counter()

@@ -308,21 +308,29 @@ def execute(cell: Cell, report=None) -> tuple[dict, dict | None]:
             J = float(cell.ocp.known_optimum)
             out.update(known_optimum=J, cost_rel_err=abs(float(res.cost) - J) / (abs(J) if J != 0 else 1.0))
         out["diagnostics"]["stage"] = stage = "check"
+        t_stage = time.perf_counter()
         out["max_violation"] = prepared.nlp.violation(res.w, res.g)
         stat = kkt.check(prepared.kkt_data(res))
         out["kkt_residual"], out["kkt_tol"] = stat["kkt_residual"], kkt.KKT_TOL[spec["tolerances"]]
         out["diagnostics"]["kkt_multipliers"] = stat["kkt_multipliers"]
         out["success"] = is_success(res.converged, out["max_violation"], out["kkt_residual"], out["kkt_tol"])
+        # the wall time of the measurement stages after the solves (what a sweep cell costs
+        # beyond build and solves; docs/record.md)
+        stages = out["diagnostics"]["t_stages_s"] = {"check": time.perf_counter() - t_stage}
         out["diagnostics"]["stage"] = stage = "metrics"
         tell()
+        t_stage = time.perf_counter()
         traj = tr.trajectory(prepared.nlp.unpack(res.w))
         metrics, arrays = compute_metrics(traj, cell.ocp, with_arrays=True)
         arrays.update(mesh_arrays)
         out.update(metrics)
+        stages["metrics"] = time.perf_counter() - t_stage
         if cell.keys.get("problem") == "cdpr":  # the plan replayed on the independent MuJoCo model
+            t_stage = time.perf_counter()
             from .physics.replay import replay_fields
 
             out.update(replay_fields(traj, cell.parameters, cell.ocp, out["diagnostics"]))
+            stages["replay"] = time.perf_counter() - t_stage
         out["diagnostics"]["stage"] = "done"
     except Exception as exc:  # noqa: BLE001 - every failure becomes a record
         if "status" in out:

@@ -4,7 +4,8 @@
 #   scripts/slurm_cluster.sh start    install (only if missing), start munged, slurmctld, slurmd,
 #                                     wait until the node is idle, srun smoke test
 #   scripts/slurm_cluster.sh stop     scancel every job, then SIGTERM exactly the daemons' PIDs
-#                                     (from their pid files, never by name) and wait for them to exit
+#                                     (from their pid files, never by name), wait for them to exit,
+#                                     and remove the slurm.conf it wrote
 #   scripts/slurm_cluster.sh status   daemons, node state and queue
 # Needs root (apt-get, /etc/slurm, /run). Debian 12: slurm 22.05, munge 0.5.15.
 # Exit codes: 0 ok, 1 failure, 2 usage, 3 SLURM cannot be installed here (not root, no apt-get).
@@ -146,6 +147,13 @@ stop_cluster() {
         rm -f "$f"
         say "stopped $comm (pid $pid)"
     done
+    # Remove the slurm.conf this script wrote: with it and no slurmctld, every `scontrol show
+    # config` waits ~9 s for the absent controller, and Snakemake's SLURM plugin runs that
+    # command each time Snakemake starts, for any executor (a local dry run: 3 s -> 12 s).
+    if [[ -f $CONF ]] && grep -qxF "$MARK" "$CONF"; then
+        rm -f "$CONF"
+        say "removed $CONF (start writes it again)"
+    fi
 }
 
 start_cluster() {

@@ -234,6 +234,32 @@ def test_result_is_consistent_and_repeatable(backend):
     assert r1.solver_time_s is None or r1.solver_time_s > 0
 
 
+@pytest.mark.parametrize("method", ["hermite_simpson", "bspline"])
+def test_casadi_kkt_data_and_the_skipped_lagrangian_gradient(method):
+    """casadi_ipopt takes f, g and their derivatives at w from nlpsol's own Functions (in the
+    scaled variables, mapped back): equal to CasADi's derivatives of the NLP as declared. And
+    nlpsol's ``no_nlp_grad`` (the Lagrangian's gradient in x and p, used only for parameter
+    multipliers) changes nothing of the solve, bitwise."""
+    from methods.benchmarks.variants import CasadiPreparedOptions
+
+    P = prepared("casadi_ipopt", method, "tension_rate_reg")
+    r = P.solve()
+    data = P.kkt_data(r)
+    f, g, J = _casadi_functions(method, "tension_rate_reg")(r.w)
+    p = P.nlp.problem()
+    grad = np.asarray(ca.Function("gf", [p["x"]], [ca.gradient(p["f"], p["x"])])(r.w)).ravel()
+    np.testing.assert_allclose(data["grad_f"], grad, rtol=1e-10, atol=1e-10 * np.abs(grad).max())
+    J = np.asarray(ca.densify(J))
+    np.testing.assert_allclose(data["jac_g"].toarray(), J, rtol=1e-10, atol=1e-10 * np.abs(J).max())
+    assert r.cost == pytest.approx(float(f), rel=1e-13)
+    with_grad = CasadiPreparedOptions(P.nlp, solver_options("tight", "ipopt"), extra={"no_nlp_grad": False})
+    assert "nlp_grad" in with_grad.solver.get_function() and "nlp_grad" not in P.solver.get_function()
+    r2 = with_grad.solve()
+    for a, b in ((r.w, r2.w), (r.lam_g, r2.lam_g), (r.lam_x, r2.lam_x), (r.g, r2.g)):
+        np.testing.assert_array_equal(a, b)
+    assert (r.cost, r.iterations, r.status) == (r2.cost, r2.iterations, r2.status)
+
+
 def test_pyomo_solverfactory_path_matches_the_reuse_path():
     """SolverFactory('cyipopt').solve(model) and the prepared CyIpoptNLP give the same solve
     (the SolverFactory path solves the unscaled NLP, so the reuse path is compared unscaled)."""

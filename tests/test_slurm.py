@@ -289,3 +289,7 @@ def test_stop_leaves_no_daemons(cluster):
     left = cluster.leftover()
     assert not left, f"SLURM daemons still running after stop: {left}"
     assert not _daemon_pids()
+    # and the slurm.conf it wrote is gone: with it, every Snakemake start (the SLURM plugin runs
+    # `scontrol show config`) would wait ~9 s for the stopped controller
+    conf = Path("/etc/slurm/slurm.conf")
+    assert not (conf.exists() and "written by scripts/slurm_cluster.sh" in conf.read_text())

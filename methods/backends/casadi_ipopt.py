@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import casadi as ca
 import numpy as np
+import scipy.sparse as sp
 
 from .base import IPOPT_COMMON, Backend, Prepared, SolveResult, solver_options
 from .casadi_nlp import CasadiNLP
@@ -70,14 +71,18 @@ class CasadiPrepared(Prepared):
         if self.scaling is not None:
             ipopt = self.scaling.ipopt_options(ipopt)
             solver_prob, derivs = _scaled(prob, derivs, self.scaling)
-        opts = {"ipopt": ipopt, "print_time": False, "record_time": True, "error_on_fail": False}
+        # no_nlp_grad: nlpsol would also build the gradient of the Lagrangian in x and p, used
+        # only for the multipliers of parameters, which the NLP has none of (same x, f, g and
+        # multipliers, bitwise; tests/test_backends.py)
+        opts = {"ipopt": ipopt, "print_time": False, "record_time": True, "error_on_fail": False,
+                "no_nlp_grad": True}
         opts.update(derivs or {})
         self.solver = ca.nlpsol("solver", "ipopt", solver_prob, opts)
         # IPOPT reports f and g at its last iterate; honor_original_bounds then moves x back
-        # inside the bounds (~1e-8). Evaluate both at the x returned, as the Pyomo back end does.
-        self.fg = ca.Function("fg", [prob["x"]], [prob["f"], prob["g"]])
-        self._prob = prob
-        self._kkt = None  # grad f and the sparse Jacobian of g, built at the first KKT check
+        # inside the bounds (~1e-8). f, g and their derivatives at the x returned (as the Pyomo
+        # back end does) come from nlpsol's own Functions, in IPOPT's variables v
+        fns = {k: self.solver.get_function(k) for k in ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g")}
+        self._nlp_f, self._nlp_g, self._grad_f, self._jac_g = fns.values()
         sc = self.scaling
         self._solver_bounds = ((self.x0, self.lbx, self.ubx) if sc is None else
                                (sc.to_scaled(self.x0), sc.to_scaled(self.lbx), sc.to_scaled(self.ubx)))
@@ -103,12 +108,25 @@ class CasadiPrepared(Prepared):
             lam_g=np.asarray(sol["lam_g"]).ravel(), lam_x=lam_x, extra=extra,
         )
 
+    def _v(self, w) -> np.ndarray:
+        """IPOPT's variables of the original ones (w itself when unscaled)."""
+        return np.asarray(w, dtype=float) if self.scaling is None else self.scaling.to_scaled(w)
+
+    def fg(self, w) -> tuple:
+        """(f, g) at the original variables w."""
+        v = self._v(w)
+        return self._nlp_f(v, ca.DM(0, 1)), self._nlp_g(v, ca.DM(0, 1))
+
     def kkt_data(self, res: SolveResult) -> dict:
-        if self._kkt is None:
-            x, f, g = self._prob["x"], self._prob["f"], self._prob["g"]
-            self._kkt = ca.Function("kkt", [x], [ca.gradient(f, x), ca.jacobian(g, x)])
-        grad_f, jac = self._kkt(res.w)
-        return {"grad_f": np.asarray(grad_f).ravel(), "jac_g": jac.sparse(), "lam_g": res.lam_g, "lam_x": res.lam_x,
+        """grad f and the sparse Jacobian of g at res.w, from nlpsol's own derivative Functions
+        (in v: grad_w f = grad_v f / d, J_w = J_v diag(1/d))."""
+        v, p = self._v(res.w), ca.DM(0, 1)
+        grad_f = np.asarray(self._grad_f(v, p)[1], dtype=float).ravel()
+        jac = self._jac_g(v, p)[1].sparse()
+        if self.scaling is not None:
+            grad_f = grad_f / self.scaling.d
+            jac = (jac @ sp.diags(1.0 / self.scaling.d)).tocsc()
+        return {"grad_f": grad_f, "jac_g": jac, "lam_g": res.lam_g, "lam_x": res.lam_x,
                 "g": res.g, "w": res.w, "lbg": self.lbg, "ubg": self.ubg, "lbx": self.lbx, "ubx": self.ubx}
 
 
