@@ -184,9 +184,10 @@ def not_run_reason(tool: str, objective: str) -> str | None:
         return ("not run: with the limited-memory Hessian of Drake's IPOPT, J2 at 11 samples did not finish within "
                 "90 s (J1: 4 s; measured on a loaded machine)")
     if tool == "GEKKO" and objective != "tension":
-        return ("not run: the GEKKO J2 build (tensions as states, free rates) is not validated: at 11 points it "
-                "returned J2 = 0.0059 where the other tools give 17.8 to 22.6 at their coarsest sizes, a formulation "
-                "difference not yet explained")
+        return ("not comparable: from the same initial guess GEKKO's J2 solve ends at the other local optimum of J2 "
+                "(0.0059 at 11 points, 0.019 at 41; the platform dips to z = -1.1), not at the reference's 18.66; "
+                "our Hermite-Simpson confirms that optimum (J2 = 0.0183, paper_figures/j2_optima.md), so an error "
+                "against the common reference would measure which optimum was found, not the discretisation")
     return None
 
 

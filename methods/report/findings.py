@@ -221,7 +221,8 @@ def finding_j2_degenerate_physical(runs: pd.DataFrame, trajectories: Mapping[tup
     ev, yes, total, levels, refs = [], 0, 0, [], []
     src = "docs/problem.md, finding 3"
     claim = ("Under the physical cable sign J2 is degenerate: it falls to about 0 with constant tensions whose "
-             "levels depend on the solver's path; under the paper's sign it does not collapse.")
+             "levels depend on the solver's path; under the paper's sign, from the paper's initial guess, it does not "
+             "collapse.")
     methods = ordered_methods(select(runs, objective="tension_rate")["method"].unique()) if len(runs) else []
     for m in methods:
         for solver, tol in _settings(runs, "tension_rate", sign="physical"):
@@ -475,6 +476,7 @@ def all_findings(runs: pd.DataFrame, trajectories: Mapping[tuple, Mapping], pape
         V.finding_node_quadrature(finding_midpoint_controls(runs), studies),
         finding_fz_bounds(runs, trajectories),
         finding_j2_degenerate_physical(runs, trajectories),
+        V.finding_j2_two_optima(studies),
         plus(finding_cable_sign(runs, paper=paper), env["tension"]),
         finding_plans_on_physics(runs),
         V.finding_table5_signs(runs, paper),

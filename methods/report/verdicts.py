@@ -26,7 +26,7 @@ from .verdict import CONFIRMED, NO_DATA, NOT_CONFIRMED, PARTLY, Finding, judged,
 
 #: how each optional study is switched on (config ``findings``) and made (its rule)
 STUDY_HOW = {"quiet_timing": "snakemake --cores 1 quiet_timing", "sensitivity": "snakemake --cores 2 sensitivity",
-             "robustness": "snakemake --cores 2 robustness"}
+             "robustness": "snakemake --cores 2 robustness", "j2_optima": "snakemake --cores 1 j2_optima"}
 
 
 @dataclass
@@ -36,6 +36,7 @@ class Studies:
     quiet: pd.DataFrame | None = None
     sensitivity: pd.DataFrame | None = None
     robustness: pd.DataFrame | None = None
+    j2_optima: pd.DataFrame | None = None
     switched_off: Sequence[str] = ()
 
     def absent(self, name: str) -> str:
@@ -49,7 +50,7 @@ def _bool(col: pd.Series) -> pd.Series:
 
 
 def load_studies(accuracy: Sequence[str | Path] = (), quiet=None, sensitivity=None, robustness=None,
-                 switched_off: Sequence[str] = ()) -> Studies:
+                 switched_off: Sequence[str] = (), j2_optima=None) -> Studies:
     def csv(p):
         if p is None or not Path(p).is_file():
             return None
@@ -60,7 +61,7 @@ def load_studies(accuracy: Sequence[str | Path] = (), quiet=None, sensitivity=No
         return t
     acc = [p for p in accuracy if Path(p).is_file()]
     return Studies(load_runs(acc) if acc else pd.DataFrame(), csv(quiet), csv(sensitivity), csv(robustness),
-                   tuple(switched_off))
+                   csv(j2_optima), tuple(switched_off))
 
 
 # --- speed: quiet timings only ------------------------------------------------------------
@@ -302,6 +303,47 @@ def finding_z_excursion(studies: Studies | None, stroke_max: float = 1.5) -> Fin
         PARTLY: f"Partly confirmed: {yes} of {total} default J1 optima leave the stroke.",
         NOT_CONFIRMED: "Not confirmed: the default J1 optima stay inside the stroke.",
         NO_DATA: "No successful default J1 rows."})
+    return Finding(src, claim, verdict, summary, ev)
+
+
+# --- J2's two local optima (methods/report/j2_optima.py) --------------------------------
+def finding_j2_two_optima(studies: Studies | None, below: float = 100.0, order_drop: float = 8.0) -> Finding:
+    """From the j2_optima table: on the printed problem the z-dip guess ends ``below``-fold under
+    the paper guess's J2, at every N, with a re-simulation error that falls ``order_drop``-fold
+    or more per doubling of N (Hermite-Simpson's order: a solution of the continuous problem);
+    with the stroke bound both guesses end at the same J2 (to 1e-4)."""
+    src = "docs/problem.md, finding 3 (this project)"
+    claim = ("Under the paper's sign J2 has a second local optimum far below the one the paper's initial guess "
+             "leads to (the platform dips below its start), which the real robot's stroke bound removes.")
+    t = None if studies is None else studies.j2_optima
+    if t is None:
+        return Finding(src, claim, NO_DATA, "Not measured: " + (studies.absent("j2_optima") if studies else
+                                                                "no j2_optima table") + ".", [])
+    ev, checks = [], []
+    for problem, g in t.groupby("problem", sort=False):
+        paper, dip = (g[g["guess"] == k].sort_values("N") for k in ("paper", "z dip"))
+        if paper.empty or dip.empty:
+            continue
+        both = paper.merge(dip, on="N", suffixes=("_paper", "_dip"))
+        for r in both.itertuples():
+            ev.append(f"{problem}, N = {r.N}: J2 = {_f(r.J2_paper):.5g} from the paper's guess (z_min "
+                      f"{_f(r.z_min_paper):.2f}), {_f(r.J2_dip):.5g} from the z-dip guess (z_min {_f(r.z_min_dip):.2f}, "
+                      f"re-simulation error at t_f {_f(r.resim_final_err_dip):.1e}).")
+        ok = bool(both["success_paper"].all() and both["success_dip"].all())
+        if "z free" in problem:
+            errs = both["resim_final_err_dip"].astype(float).to_numpy()
+            checks.append(ok and bool((both["J2_dip"] * below < both["J2_paper"]).all())
+                          and bool(np.all(errs[1:] * order_drop <= errs[:-1])))
+        else:
+            checks.append(ok and bool(np.allclose(both["J2_dip"], both["J2_paper"], rtol=1e-4)))
+    verdict, summary = judged(sum(checks), len(checks), {
+        CONFIRMED: f"Confirmed: on the printed problem the z-dip guess ends more than {below:g} times below the paper "
+                   "guess's J2 at every N, its re-simulation error falling at the method's order; with the stroke "
+                   "bound both guesses end at the same J2. Which J2 a method reports depends on its initial guess.",
+        PARTLY: "Partly confirmed: only one of the two (a far lower optimum on the printed problem; the stroke bound "
+                "removing it) holds.",
+        NOT_CONFIRMED: "Not confirmed: the z-dip guess does not end far below the paper guess's J2.",
+        NO_DATA: "No rows in the j2_optima table."})
     return Finding(src, claim, verdict, summary, ev)
 
 

@@ -75,7 +75,8 @@ FIG5_ARTIFACTS = ["fig5.pdf", "fig5.png", "fig5_check.md", "fig5_check.csv"]
 ADAPTIVE_ARTIFACTS = ["mesh_history.pdf", "mesh_history.png", "equal_accuracy.md", "equal_accuracy.csv"]
 ROBUSTNESS_ARTIFACTS = [f"robustness.{ext}" for ext in ("md", "csv", "pdf", "png")]
 SENSITIVITY_ARTIFACTS = [f"sensitivity.{ext}" for ext in ("md", "csv", "tex", "pdf", "png")]
-OTHER_ARTIFACTS = FIG5_ARTIFACTS + ADAPTIVE_ARTIFACTS + ROBUSTNESS_ARTIFACTS + SENSITIVITY_ARTIFACTS
+J2_OPTIMA_ARTIFACTS = ["j2_optima.md", "j2_optima.csv"]
+OTHER_ARTIFACTS = FIG5_ARTIFACTS + ADAPTIVE_ARTIFACTS + ROBUSTNESS_ARTIFACTS + SENSITIVITY_ARTIFACTS + J2_OPTIMA_ARTIFACTS
 # Fig. 5 is the robot's: a sweep of another problem does not build it
 
 

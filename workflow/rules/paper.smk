@@ -24,7 +24,7 @@ PUBLISHED = published(PAPER_ARTIFACTS)
 # sensitivity study (rule sensitivity), the robustness study (rule robustness_report); one
 # that is switched off is not asked for, and findings.md says it was not run
 FINDINGS_INPUTS = {k: str(v).lower() == "true" for k, v in
-                   {"quiet_timing": True, "sensitivity": True, "robustness": False,
+                   {"quiet_timing": True, "sensitivity": True, "robustness": False, "j2_optima": True,
                     **(config.get("findings") or {})}.items()}
 QUIET_TIMING = f"{RES}/tables/quiet_timing.csv"
 # accuracy across N: the main block's casadi_ipopt cells up to N = 80 (LGR's node cap)
@@ -133,6 +133,7 @@ rule findings:
         quiet=[QUIET_TIMING] if FINDINGS_INPUTS["quiet_timing"] else [],
         sensitivity=[f"{PAPER}/sensitivity.csv"] if FINDINGS_INPUTS["sensitivity"] else [],
         robustness=[f"{PAPER}/robustness.csv"] if FINDINGS_INPUTS["robustness"] else [],
+        j2_optima=[f"{PAPER}/j2_optima.csv"] if FINDINGS_INPUTS["j2_optima"] else [],
     params:
         switched_off=[k for k, on in FINDINGS_INPUTS.items() if not on],
     output:

@@ -22,9 +22,18 @@ SENSITIVITY_RECORDS = [cell_path(c, RES) for c in _sens_cells]
 SENSITIVITY_ARRAYS = [cell_path(c, RES, ".npz") for c in _sens_cells]
 
 
+# J2's two local optima on the printed problem (methods/report/j2_optima.py): the initial
+# guess decides between J2 = 18.7 and 0.018. Its 12 solves (~20 s) run inside the rule, with
+# the sensitivity study (on in the full run).
+J2_OPTIMA_OUT = published(J2_OPTIMA_ARTIFACTS)
+if config.get("paper_artifacts", True) and config.get("sensitivity") and config.get("problem", "cdpr") == "cdpr":
+    FIGURES += J2_OPTIMA_OUT
+
+
 localrules:
     sensitivity,
     sensitivity_build,
+    j2_optima,
 
 
 rule sensitivity:
@@ -52,3 +61,25 @@ rule sensitivity_build:
         f"{RES}/logs/sensitivity.log",
     script:
         "../scripts/sensitivity.py"
+
+
+rule j2_optima:
+    """`snakemake --cores 1 j2_optima`: J2 from the paper's guess and from a z-dip guess, published into paper_figures/."""
+    input:
+        J2_OPTIMA_OUT,
+
+
+rule j2_optima_build:
+    """Hermite-Simpson J2 from two initial guesses, N = 40-160, with and without the stroke bound."""
+    input:
+        code=REPORT_CODE,
+    output:
+        md=f"{PAPER}/j2_optima.md",
+        csv=f"{PAPER}/j2_optima.csv",
+    conda:
+        "../envs/benchmark.yaml"
+    threads: 1
+    log:
+        f"{RES}/logs/j2_optima.log",
+    script:
+        "../scripts/j2_optima.py"

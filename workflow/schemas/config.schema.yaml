@@ -61,13 +61,14 @@ properties:
     description: "overrides of methods/data/cdpr.yaml for every cell: a partial tree or parameter names (validated by methods.parameters)"
   findings:
     type: object
-    description: "which optional studies findings.md reads (each a boolean): quiet_timing (default true), sensitivity (default true), robustness (default false)"
+    description: "which optional studies findings.md reads (each a boolean): quiet_timing (default true), sensitivity (default true), robustness (default false), j2_optima (default true: J2's two local optima, rule j2_optima)"
     additionalProperties: false
     properties:
       # (a boolean, or its spelling as `--config 'findings={robustness: true}'` passes it)
       quiet_timing: {anyOf: [{type: boolean}, {enum: ["true", "false", "True", "False"]}]}
       sensitivity: {anyOf: [{type: boolean}, {enum: ["true", "false", "True", "False"]}]}
       robustness: {anyOf: [{type: boolean}, {enum: ["true", "false", "True", "False"]}]}
+      j2_optima: {anyOf: [{type: boolean}, {enum: ["true", "false", "True", "False"]}]}
   quiet_timing:
     type: [object, "null"]
     description: "options of the quiet timings (DEFAULTS keys of methods/benchmarks/quiet.py)"

@@ -9,10 +9,11 @@ from methods.report import load as L
 from methods.report import verdicts as V
 
 
-def main(records, accuracy, paper_csv, out, quiet=None, sensitivity=None, robustness=None, switched_off=()):
+def main(records, accuracy, paper_csv, out, quiet=None, sensitivity=None, robustness=None, switched_off=(),
+         j2_optima=None):
     runs = L.load_runs(records)
     studies = V.load_studies(accuracy=accuracy, quiet=quiet, sensitivity=sensitivity, robustness=robustness,
-                             switched_off=switched_off)
+                             switched_off=switched_off, j2_optima=j2_optima)
     found = F.all_findings(runs, L.load_trajectories(records), L.load_paper_values(paper_csv), studies=studies)
     L.write_text(out, F.findings_markdown(found, runs, studies))
     for f in found:
@@ -26,4 +27,5 @@ with L.log_to(_sm.log[0]):
     inp = _sm.input
     main(list(inp.records), list(inp.accuracy), inp.paper, _sm.output.md,
          quiet=(list(inp.quiet) or [None])[0], sensitivity=(list(inp.sensitivity) or [None])[0],
-         robustness=(list(inp.robustness) or [None])[0], switched_off=list(_sm.params.switched_off))
+         robustness=(list(inp.robustness) or [None])[0], switched_off=list(_sm.params.switched_off),
+         j2_optima=(list(inp.j2_optima) or [None])[0])

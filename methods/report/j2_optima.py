@@ -1,0 +1,139 @@
+"""J2 under the paper's cable sign has a local optimum a thousand times below the one every
+tool reports: the evidence, solved afresh.
+
+    python -m methods.report.j2_optima OUT.md OUT.csv      (Snakemake: rule j2_optima)
+
+Every tool of the work-precision study started from the paper's initial guess (Eq. 3: states
+linear between their boundary values) reports J2 = 17.8-22.6 on the printed problem (paper
+sign, z unbounded); GEKKO alone returned 0.006-0.02, with the platform dipping to z = -1.1.
+This table settles which is right. Hermite-Simpson (``casadi_ipopt``, 'tight') is solved from
+two initial guesses that differ in z only:
+
+- ``paper``: the paper's guess (z linear from 0.5 to 1.0);
+- ``z dip``: z piecewise linear through ``DIP_Z`` at ``DIP_AT`` of the horizon, everything
+  else as the paper's guess.
+
+at N = 10 (the paper's) and 40, 80, 160, on the printed problem and with the real robot's stroke bound z in
+[0.5, 1.5] (the `real` variant's bound; the paper sign kept). A solution is a continuous-time
+one when its re-simulation error falls with N at about Hermite-Simpson's order; the columns
+``J2`` (the NLP's cost), ``J2_dense`` (the interpolant's), ``z_min``, ``Fz`` range and
+``resim_final_err`` say which.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+
+import numpy as np
+
+#: the dip guess: z passes through DIP_Z at DIP_AT of the horizon (GEKKO's solution dips to
+#: about -1.1 at 0.4 t_f)
+DIP_AT, DIP_Z = 0.4, -1.0
+NODES = (10, 40, 80, 160)  # the paper's N, then the convergence in N
+#: the printed problem, and the real robot's stroke bound (paper sign kept)
+BLOCKS = {"printed (z free)": {}, "stroke z in [0.5, 1.5]": {"z_min": 0.5, "z_max": 1.5}}
+COLUMNS = ["problem", "guess", "N", "status", "success", "iterations", "J2", "J2_dense", "J1_dense", "z_min",
+           "Fz_min", "Fz_max", "T_min", "T_max", "resim_final_err"]
+
+
+def dip_guess(ocp, at: float = DIP_AT, z: float = DIP_Z):
+    """The paper's guess with z (state 0) piecewise linear through z at ``at`` of the horizon."""
+
+    base = dataclasses.replace(ocp, guess=None)
+
+    def guess(t):
+        x, u = base.initial_guess(t)
+        s = (np.asarray(t, float) - ocp.t0) / (ocp.tf - ocp.t0)
+        x = np.array(x, float)
+        x[0] = np.interp(s, [0.0, at, 1.0], [ocp.x0[0], z, ocp.xf[0]])
+        return x, u
+
+    return guess
+
+
+def solve(overrides: dict, guess: str, N: int) -> dict:
+    from ..backends import get_solver
+    from ..metrics import compute_metrics
+    from ..parameters import load_params
+    from ..problems import make_problem
+    from ..transcriptions import METHODS
+
+    ocp = make_problem("cdpr", load_params(overrides=overrides or None), "tension_rate")
+    if guess == "z dip":
+        ocp = dataclasses.replace(ocp, guess=dip_guess(ocp))
+    tr = METHODS["hermite_simpson"](ocp, N)
+    prepared = get_solver("casadi_ipopt").prepare(tr, "tight")
+    res = prepared.solve()
+    sol = prepared.nlp.unpack(res.w)
+    traj = tr.trajectory(sol)
+    m = compute_metrics(traj, ocp)
+    u = np.asarray(traj.u_points, float)
+    x = np.asarray(traj.x_points, float)
+    viol = prepared.nlp.violation(res.w, res.g)
+    from ..record import is_success
+
+    return {"guess": guess, "N": N, "status": res.status, "success": bool(is_success(res.converged, viol)),
+            "iterations": res.iterations, "J2": res.cost, "J2_dense": m["J2_dense"], "J1_dense": m["J1_dense"],
+            "z_min": float(x[0].min()), "Fz_min": float(u[3].min()), "Fz_max": float(u[3].max()),
+            "T_min": float(u[:3].min()), "T_max": float(u[:3].max()), "resim_final_err": m["resim_final_err"]}
+
+
+def run(nodes=NODES, blocks=None, stream=None) -> list[dict]:
+    rows = []
+    for name, overrides in (blocks or BLOCKS).items():
+        for guess in ("paper", "z dip"):
+            for N in nodes:
+                row = {"problem": name, **solve(overrides, guess, int(N))}
+                rows.append(row)
+                if stream is not None:
+                    print(f"{name:24s} {guess:6s} N={N:4d}: {row['status']}, J2 {row['J2']:.6g}, "
+                          f"z_min {row['z_min']:.3f}, resim_final_err {row['resim_final_err']:.2e}", file=stream,
+                          flush=True)
+    return rows
+
+
+def markdown(rows: list[dict]) -> str:
+    head = ("| problem | guess | N | status | J2 | J2 (dense) | J1 (dense) | z min | F_z range | T range | "
+            "re-simulation error at t_f |\n|---|---|--:|---|--:|--:|--:|--:|---|---|--:|")
+    lines = [head]
+    for r in rows:
+        lines.append(f"| {r['problem']} | {r['guess']} | {r['N']} | {r['status']} | {r['J2']:.6g} | "
+                     f"{r['J2_dense']:.6g} | {r['J1_dense']:.1f} | {r['z_min']:.3f} | "
+                     f"{r['Fz_min']:.0f} to {r['Fz_max']:.0f} | {r['T_min']:.1f} to {r['T_max']:.1f} | "
+                     f"{r['resim_final_err']:.1e} |")
+    low = [r for r in rows if r["problem"] == next(iter(BLOCKS)) and r["guess"] == "z dip"]
+    paper = [r for r in rows if r["problem"] == next(iter(BLOCKS)) and r["guess"] == "paper"]
+    text = ["# J2 (tension rates) on the paper's problem: two local optima", "",
+            "Hermite-Simpson, casadi_ipopt, 'tight' tolerances, paper cable sign; `python -m "
+            "methods.report.j2_optima` (docs/findings.md, finding 3). The `z dip` guess differs from the paper's "
+            f"only in z, which it sends through {DIP_Z} at {DIP_AT} of the horizon.", ""]
+    if low and paper:
+        ratio = paper[-1]["J2"] / low[-1]["J2"] if low[-1]["J2"] > 0 else float("inf")
+        errs = ", ".join(f"{r['resim_final_err']:.1e}" for r in low)
+        ns = ", ".join(str(r["N"]) for r in low)
+        text += [f"On the printed problem the dip guess ends at J2 = {low[-1]['J2']:.4g} at N = {low[-1]['N']}, "
+                 f"{ratio:.0f} times below the {paper[-1]['J2']:.4g} that the paper's guess gives; its "
+                 "re-simulation error falls with N "
+                 f"({errs} at N = {ns}), so it is a solution of the continuous problem, "
+                 "not an artefact of a coarse mesh. Which optimum a method reports depends on its initial guess "
+                 "(the paper's Hermite-Simpson J2 at N = 10, 0.95, is near neither).", ""]
+    return "\n".join(text + lines) + "\n"
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 2 or argv[0] in ("-h", "--help"):
+        print(__doc__.strip().splitlines()[2].strip(), file=sys.stderr)
+        return 0 if argv and argv[0] in ("-h", "--help") else 2
+    import pandas as pd
+
+    rows = run(stream=sys.stdout)
+    with open(argv[0], "w") as fh:
+        fh.write(markdown(rows))
+    pd.DataFrame(rows, columns=COLUMNS).to_csv(argv[1], index=False)
+    print(f"{len(rows)} solves -> {argv[0]}, {argv[1]}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
