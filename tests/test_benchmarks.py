@@ -251,3 +251,14 @@ def test_pyomo_named_elementary_is_the_same_nlp(ocp):
     ea, eb = pa.evaluate(x), pb.evaluate(x)
     for k in ("f", "grad_f", "g", "jac_g"):
         np.testing.assert_allclose(eb[k], ea[k], rtol=1e-12, atol=1e-12)
+
+
+def test_breakdown_bare_nlpsol_call_is_the_solve_itself():
+    """The breakdown's bare nlpsol call passes the solve's own arguments (IPOPT's scaled
+    variables), so it takes the solve's iterations (measure_case raises otherwise; with the
+    original-unit bounds it took more, and timed another solve)."""
+    from methods.benchmarks import breakdown
+
+    task = {**breakdown.tasks(breakdown.options({}))[0], "N": 10, "repeats": 2}
+    out = breakdown.measure_case(task)
+    assert out["iterations"] == 18 and out["status"] == "Solve_Succeeded"

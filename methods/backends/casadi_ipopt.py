@@ -87,9 +87,13 @@ class CasadiPrepared(Prepared):
         self._solver_bounds = ((self.x0, self.lbx, self.ubx) if sc is None else
                                (sc.to_scaled(self.x0), sc.to_scaled(self.lbx), sc.to_scaled(self.ubx)))
 
-    def solve(self) -> SolveResult:
+    def nlpsol_arguments(self) -> dict:
+        """The numeric arguments of the nlpsol call, in IPOPT's (scaled) variables."""
         x0, lbx, ubx = self._solver_bounds
-        sol = self.solver(x0=x0, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg)
+        return {"x0": x0, "lbx": lbx, "ubx": ubx, "lbg": self.lbg, "ubg": self.ubg}
+
+    def solve(self) -> SolveResult:
+        sol = self.solver(**self.nlpsol_arguments())
         st = self.solver.stats()
         w, lam_x = np.asarray(sol["x"]).ravel(), np.asarray(sol["lam_x"]).ravel()
         extra = {}

@@ -101,14 +101,18 @@ def measure_case(task: Mapping) -> dict:
         walls.append(w)
         cpus.append(c)
         stats.append(prepared.solver.stats())
-    # the bare nlpsol call: numeric arguments prepared once, no conversion of the result
-    args = {k: ca.DM(np.asarray(v, float)) for k, v in (("x0", prepared.x0), ("lbx", prepared.lbx), ("ubx", prepared.ubx),
-                                                           ("lbg", prepared.lbg), ("ubg", prepared.ubg))}
+    # the bare nlpsol call: the solve's own numeric arguments (in IPOPT's scaled variables)
+    # converted once, no conversion of the result; the same iterations as the solve, checked
+    args = {k: ca.DM(np.asarray(v, float)) for k, v in prepared.nlpsol_arguments().items()}
     raw_w, raw_c = [], []
     for _ in range(R):
         _, w, c = timed(lambda: prepared.solver(**args))
         raw_w.append(w)
         raw_c.append(c)
+    bare_it = int(prepared.solver.stats().get("iter_count", -1))
+    if bare_it != int(res.iterations):
+        raise RuntimeError(f"the bare nlpsol call took {bare_it} iterations, the solve {res.iterations}: "
+                           "not the same call")
     out = {"N": int(task["N"]), "n_var": nlp.n_var, "n_con": nlp.n_con, "iterations": int(res.iterations),
            "status": res.status, "cost": res.cost, "repeats": R,
            "t_build_s": t_pr, "t_build_cpu_s": c_pr, "t_transcription_s": t_tr, "t_transcription_cpu_s": c_tr,

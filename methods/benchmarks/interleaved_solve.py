@@ -49,7 +49,7 @@ def main():
         """The solver call alone: IPOPT's own f (no re-evaluation of f and g at the returned x)."""
         def __init__(self, p): self.p = p; self.solver = p.solver
         def solve(self):
-            p = self.p; sol = p.solver(x0=p.x0, lbx=p.lbx, ubx=p.ubx, lbg=p.lbg, ubg=p.ubg); st = p.solver.stats()
+            p = self.p; sol = p.solver(**p.nlpsol_arguments()); st = p.solver.stats()
             return float(sol["f"]), int(st["iter_count"])
 
     makers = {
