@@ -126,7 +126,7 @@ def reference():
 PEER_CASES = [
     ("rockit (order=1)", "tension", 10), ("rockit (order=1)", "tension_rate", 10), ("rockit (default)", "tension", 10),
     ("Pyomo.DAE", "tension", 6), ("Pyomo.DAE", "tension_rate", 6), ("GEKKO", "tension", 11),
-    ("Drake", "tension", 6),
+    ("Drake", "tension", 6), ("Drake (SNOPT)", "tension", 11),
     pytest.param("dymos", "tension", 2, marks=pytest.mark.slow),  # SLSQP: about 15 s for 2 and 4 segments
 ]
 
@@ -140,7 +140,7 @@ def test_peer_cost_is_within_its_discretisation_error_of_the_reference(reference
     converges elsewhere and fails this; the refined cost must also be closer to J*."""
     if tool in wp.OPTIONAL and wp.missing_reason(tool):
         pytest.skip(f"{tool}: {wp.missing_reason(tool)}")
-    finer = 2 * size - 1 if tool in ("GEKKO", "Drake") else 2 * size  # their size is points: twice the steps
+    finer = 2 * size - 1 if tool in ("GEKKO", "Drake", "Drake (SNOPT)") else 2 * size  # their size is points: twice the steps
     J = []
     for k in (size, finer):
         r = wp.measure_point({**BASE, "tool": tool, "method": "", "objective": objective, "size_name": "", "size": k})

@@ -154,14 +154,14 @@ def peers_figure(table, title_note: str = ""):
 
 #: marker per tool of the work-precision figure
 TOOL_MARKERS = {"ours": "o", "rockit (order=1)": "s", "rockit (default)": "D", "Pyomo.DAE": "^", "GEKKO": "v",
-                "Drake": "P", "dymos": "X"}
+                "Drake": "P", "Drake (SNOPT)": "p", "dymos": "X"}
 #: colour per series of the work-precision figure: our methods (distinct from one another here,
 #: where the registered colours of trapezoid/lgr_adaptive and of segmented LGR/hermite_simpson_adaptive
 #: coincide) and the peers
 WP_COLORS = {"trapezoid": "#9467bd", "hermite_simpson": "#1f77b4", "hermite_simpson_compressed": "#ff7f0e",
              "lgr": "#d62728", "lgr (segmented)": "#ff9896", "bspline": "#2ca02c", "lgr_adaptive": "#8c0b5e",
              "hermite_simpson_adaptive": "#17becf", "rockit (order=1)": "#000000", "rockit (default)": "#7f7f7f",
-             "Pyomo.DAE": "#8c564b", "GEKKO": "#bcbd22", "Drake": "#393b79", "dymos": "#637939"}
+             "Pyomo.DAE": "#8c564b", "GEKKO": "#bcbd22", "Drake": "#393b79", "Drake (SNOPT)": "#6b6ecf", "dymos": "#637939"}
 
 
 def _wp_series(tool, method) -> tuple[str, str]:

@@ -33,11 +33,12 @@ Points (each a fresh child process, threads pinned to 1, ``common.run_child``):
   (``peers.build_pyomo_dae``); for J2 the tensions are differential variables
   (``DerivativeVar``) and their rates the free controls. Solved through ``cyipopt``
   (PyNumero route, NL file written once).
-- ``GEKKO`` (``build_gekko``; J1 only), ``Drake`` (``build_drake``; J1 only) and ``dymos``
-  (``build_dymos``): optional (``bash scripts/bootstrap.sh --peers`` installs them); a
-  missing package is a row "not installed (...)", a pair not run a row with its reason
-  (``not_run_reason``). Their solvers are not ours: GEKKO's bundled IPOPT uses MA27, Drake's
-  SPRAL with a limited-memory Hessian, dymos SLSQP.
+- ``GEKKO`` (``build_gekko``; J1 only), ``Drake`` and ``Drake (SNOPT)`` (``build_drake``; J1
+  only) and ``dymos`` (``build_dymos``): optional (``bash scripts/bootstrap.sh --peers``
+  installs them); a missing package is a row "not installed (...)", a pair not run a row with
+  its reason (``not_run_reason``). Their solvers are not ours: GEKKO's bundled IPOPT uses MA27,
+  Drake's IPOPT SPRAL with a limited-memory Hessian, Drake (SNOPT) SNOPT's SQP with a
+  quasi-Newton Hessian, dymos SLSQP.
 
 Sizes are per tool: ``nodes`` for ours, ``rockit_intervals``, ``pyomo_dae_elements``, ... .
 ``tools`` selects the tools, ``objectives`` the objectives.
@@ -65,9 +66,10 @@ DENSE = {"tension": "J1_dense", "tension_rate": "J2_dense"}
 FIXED_METHODS = ("trapezoid", "hermite_simpson", "hermite_simpson_compressed", "lgr", "bspline")
 ADAPTIVE_METHODS = ("lgr_adaptive", "hermite_simpson_adaptive")
 #: tool name -> (the import it needs, the pip distribution that provides it)
-OPTIONAL = {"GEKKO": ("gekko", "gekko"), "Drake": ("pydrake", "drake"), "dymos": ("dymos", "dymos")}
+OPTIONAL = {"GEKKO": ("gekko", "gekko"), "Drake": ("pydrake", "drake"), "Drake (SNOPT)": ("pydrake", "drake"),
+            "dymos": ("dymos", "dymos")}
 PEERS_HINT = "bash scripts/bootstrap.sh --peers"
-TOOLS = ("ours", "rockit (order=1)", "rockit (default)", "Pyomo.DAE", "GEKKO", "Drake", "dymos")
+TOOLS = ("ours", "rockit (order=1)", "rockit (default)", "Pyomo.DAE", "GEKKO", "Drake", "Drake (SNOPT)", "dymos")
 
 DEFAULTS: dict = {
     "objectives": ["tension", "tension_rate"],
@@ -87,6 +89,7 @@ DEFAULTS: dict = {
     "pyomo_dae_elements": [3, 6, 12, 24, 48],
     "gekko_points": [11, 21, 41],  # GEKKO solves 41 points in about 9 s (loaded machine)
     "drake_samples": [6, 11],  # limited-memory Hessian: 21 samples take about 57 s (loaded machine)
+    "drake_snopt_samples": [11, 21, 41],  # Drake's usual solver for DirectCollocation (in the wheel)
     "dymos_segments": [3, 6],  # SLSQP (dense): 5 s and 31 s for J1 (loaded machine)
     "reference_N": [641, 1281],
     "repeats": 3,
@@ -142,7 +145,9 @@ def points(opts: Mapping) -> list[dict]:
         for tool, key, name in (("rockit (order=1)", "rockit_intervals", "intervals"),
                                 ("rockit (default)", "rockit_intervals", "intervals"),
                                 ("Pyomo.DAE", "pyomo_dae_elements", "elements"), ("GEKKO", "gekko_points", "points"),
-                                ("Drake", "drake_samples", "samples"), ("dymos", "dymos_segments", "segments")):
+                                ("Drake", "drake_samples", "samples"),
+                                ("Drake (SNOPT)", "drake_snopt_samples", "samples"),
+                                ("dymos", "dymos_segments", "segments")):
             if tool in opts["tools"]:
                 for n in opts[key]:
                     out.append({**base, "tool": tool, "method": _peer_method(tool, opts), "size_name": name,
@@ -157,6 +162,7 @@ def _peer_method(tool: str, opts) -> str:
             "Pyomo.DAE": f"collocation LAGRANGE-RADAU ncp={d}",
             "GEKKO": "IMODE 6, NODES=3 (orthogonal collocation), IPOPT",
             "Drake": "DirectCollocation (Hermite-Simpson), IPOPT",
+            "Drake (SNOPT)": "DirectCollocation (Hermite-Simpson), SNOPT",
             "dymos": f"Radau, order {d}, ScipyOptimizeDriver SLSQP"}[tool]
 
 
@@ -183,6 +189,10 @@ def not_run_reason(tool: str, objective: str) -> str | None:
     if tool == "Drake" and objective != "tension":
         return ("not run: with the limited-memory Hessian of Drake's IPOPT, J2 at 11 samples did not finish within "
                 "90 s (J1: 4 s; measured on a loaded machine)")
+    if tool == "Drake (SNOPT)" and objective != "tension":
+        return ("not compared: its J2 moves away from the reference under refinement (15.71 at 11 samples, 14.74 at "
+                "21; reference 18.66), so it ends at another local optimum of J2 (finding 3, "
+                "paper_figures/j2_optima.md), not at a coarser version of the reference's")
     if tool == "GEKKO" and objective != "tension":
         return ("not comparable: from the same initial guess GEKKO's J2 solve ends at the other local optimum of J2 "
                 "(0.0059 at 11 points, 0.019 at 41; the platform dips to z = -1.1), not at the reference's 18.66; "
@@ -216,7 +226,7 @@ def measure_point(task: Mapping) -> dict:
         return _measure_pyomo_dae(task)
     if tool == "GEKKO":
         return _measure_gekko(task)
-    if tool == "Drake":
+    if tool in ("Drake", "Drake (SNOPT)"):
         return _measure_drake(task)
     if tool == "dymos":
         return _measure_dymos(task)
@@ -582,16 +592,19 @@ def _drake_system(ocp, order: int):
     return CdprSystem_[None]()
 
 
-def build_drake(ocp, objective: str, n_samples: int, ipopt_options: dict):
+def build_drake(ocp, objective: str, n_samples: int, ipopt_options: dict, solver: str = "ipopt"):
     """The CDPR OCP through Drake's ``DirectCollocation`` (Hermite-Simpson: cubic states,
     first-order-hold inputs, the running cost integrated by Drake's rule over the knots) with a
-    fixed, uniform time step, solved by Drake's IPOPT (SPRAL, limited-memory Hessian: see below).
+    fixed, uniform time step, solved by Drake's IPOPT (SPRAL, limited-memory Hessian: see below),
+    or with ``solver="snopt"`` by SNOPT (in Drake's wheel; SQP with a quasi-Newton Hessian, the
+    solver Drake's own DirectCollocation examples use), its major optimality and feasibility
+    tolerances at our IPOPT ``tol`` and ``constr_viol_tol``.
     For J1 the input is the control; for J2
     the tensions are states and their rates the input (J2 = 1/2 int |T'|^2 needs the rate).
     Returns (program, dircol)."""
     import numpy as np
     from pydrake.planning import DirectCollocation
-    from pydrake.solvers import IpoptSolver
+    from pydrake.solvers import IpoptSolver, SnoptSolver
     from pydrake.trajectories import PiecewisePolynomial
 
     order = 0 if objective == "tension" else 1
@@ -618,6 +631,13 @@ def build_drake(ocp, objective: str, n_samples: int, ipopt_options: dict):
     zg = np.vstack([xg, ug]) if order else xg
     vg = np.zeros((nu, len(T))) if order else ug
     dc.SetInitialTrajectory(PiecewisePolynomial.FirstOrderHold(T, vg), PiecewisePolynomial.FirstOrderHold(T, zg))
+    if solver == "snopt":
+        sid = SnoptSolver().solver_id()
+        for k, v in (("Major optimality tolerance", ipopt_options["tol"]),
+                     ("Major feasibility tolerance", ipopt_options["constr_viol_tol"]),
+                     ("Major iterations limit", int(ipopt_options["max_iter"]))):
+            prog.SetSolverOption(sid, k, v)
+        return prog, dc
     sid = IpoptSolver().solver_id()
     # The wheel's IPOPT differs from ours in two ways: no MUMPS (its linear solver stays SPRAL, and
     # the MUMPS options are rejected), and Drake passes no Hessian (IPOPT runs limited-memory
@@ -637,12 +657,13 @@ def _symbolic_ops():
 
 
 def _measure_drake(task):
-    from pydrake.solvers import IpoptSolver
+    from pydrake.solvers import IpoptSolver, SnoptSolver
 
     ocp = _problem(task["objective"])
+    which = "snopt" if task["tool"] == "Drake (SNOPT)" else "ipopt"
     (prog, dc), tb, _ = timed(lambda: build_drake(ocp, task["objective"], int(task["size"]),
-                                                  _ipopt_options(task["tolerances"])))
-    solver = IpoptSolver()
+                                                  _ipopt_options(task["tolerances"]), solver=which))
+    solver = SnoptSolver() if which == "snopt" else IpoptSolver()
 
     class R:
         pass
@@ -660,7 +681,8 @@ def _measure_drake(task):
     return {**tim, "t_build_s": tb, "n_var": int(prog.num_vars()),
             "n_con": int(sum(c.evaluator().num_constraints() for c in prog.GetAllConstraints())),
             "N_points": int(task["size"]), "status": str(res.get_solution_result()), "success": bool(res.is_success()),
-            "iterations": None, "cost": float(res.get_optimal_cost()), "ipopt_status": int(det.status)}
+            "iterations": None, "cost": float(res.get_optimal_cost()),
+            ("snopt_info" if which == "snopt" else "ipopt_status"): int(det.info if which == "snopt" else det.status)}
 
 
 def build_dymos(ocp, objective: str, n_segments: int, order: int, tol: float, max_iter: int):
