@@ -86,11 +86,17 @@ class CasadiPrepared(Prepared):
         sc = self.scaling
         self._solver_bounds = ((self.x0, self.lbx, self.ubx) if sc is None else
                                (sc.to_scaled(self.x0), sc.to_scaled(self.lbx), sc.to_scaled(self.ubx)))
+        self._nlpsol_args = None
+        self.nlpsol_arguments()  # converted here, at build
 
     def nlpsol_arguments(self) -> dict:
-        """The numeric arguments of the nlpsol call, in IPOPT's (scaled) variables."""
-        x0, lbx, ubx = self._solver_bounds
-        return {"x0": x0, "lbx": lbx, "ubx": ubx, "lbg": self.lbg, "ubg": self.ubg}
+        """The numeric arguments of the nlpsol call, in IPOPT's (scaled) variables, as CasADi DMs
+        (converted once: converting NumPy arrays at every call cost ~0.2 ms of a 15 ms solve)."""
+        if getattr(self, "_nlpsol_args", None) is None:
+            x0, lbx, ubx = self._solver_bounds
+            self._nlpsol_args = {k: ca.DM(np.asarray(v, dtype=float)) for k, v in
+                                 (("x0", x0), ("lbx", lbx), ("ubx", ubx), ("lbg", self.lbg), ("ubg", self.ubg))}
+        return self._nlpsol_args
 
     def solve(self) -> SolveResult:
         sol = self.solver(**self.nlpsol_arguments())
@@ -118,8 +124,8 @@ class CasadiPrepared(Prepared):
 
     def fg(self, w) -> tuple:
         """(f, g) at the original variables w."""
-        v = self._v(w)
-        return self._nlp_f(v, ca.DM(0, 1)), self._nlp_g(v, ca.DM(0, 1))
+        v, p = ca.DM(self._v(w)), ca.DM(0, 1)
+        return self._nlp_f(v, p), self._nlp_g(v, p)
 
     def kkt_data(self, res: SolveResult) -> dict:
         """grad f and the sparse Jacobian of g at res.w, from nlpsol's own derivative Functions

@@ -103,7 +103,7 @@ def measure_case(task: Mapping) -> dict:
         stats.append(prepared.solver.stats())
     # the bare nlpsol call: the solve's own numeric arguments (in IPOPT's scaled variables)
     # converted once, no conversion of the result; the same iterations as the solve, checked
-    args = {k: ca.DM(np.asarray(v, float)) for k, v in prepared.nlpsol_arguments().items()}
+    args = prepared.nlpsol_arguments()
     raw_w, raw_c = [], []
     for _ in range(R):
         _, w, c = timed(lambda: prepared.solver(**args))
