@@ -38,15 +38,15 @@ COLUMNS = ["problem", "guess", "N", "status", "success", "iterations", "J2", "J2
 
 
 def dip_guess(ocp, at: float = DIP_AT, z: float = DIP_Z):
-    """The paper's guess with z (state 0) piecewise linear through z at ``at`` of the horizon."""
-
+    """The paper's guess with the state z piecewise linear through z at ``at`` of the horizon."""
     base = dataclasses.replace(ocp, guess=None)
+    i = ocp.state_names.index("z")
 
     def guess(t):
         x, u = base.initial_guess(t)
         s = (np.asarray(t, float) - ocp.t0) / (ocp.tf - ocp.t0)
         x = np.array(x, float)
-        x[0] = np.interp(s, [0.0, at, 1.0], [ocp.x0[0], z, ocp.xf[0]])
+        x[i] = np.interp(s, [0.0, at, 1.0], [ocp.x0[i], z, ocp.xf[i]])
         return x, u
 
     return guess
@@ -70,13 +70,14 @@ def solve(overrides: dict, guess: str, N: int) -> dict:
     m = compute_metrics(traj, ocp)
     u = np.asarray(traj.u_points, float)
     x = np.asarray(traj.x_points, float)
+    z, fz, T = ocp.state_names.index("z"), ocp.control_names.index("Fz"), list(ocp.tension_controls)
     viol = prepared.nlp.violation(res.w, res.g)
     from ..record import is_success
 
     return {"guess": guess, "N": N, "status": res.status, "success": bool(is_success(res.converged, viol)),
             "iterations": res.iterations, "J2": res.cost, "J2_dense": m["J2_dense"], "J1_dense": m["J1_dense"],
-            "z_min": float(x[0].min()), "Fz_min": float(u[3].min()), "Fz_max": float(u[3].max()),
-            "T_min": float(u[:3].min()), "T_max": float(u[:3].max()), "resim_final_err": m["resim_final_err"]}
+            "z_min": float(x[z].min()), "Fz_min": float(u[fz].min()), "Fz_max": float(u[fz].max()),
+            "T_min": float(u[T].min()), "T_max": float(u[T].max()), "resim_final_err": m["resim_final_err"]}
 
 
 def run(nodes=NODES, blocks=None, stream=None) -> list[dict]:
