@@ -53,31 +53,27 @@ def dip_guess(ocp, at: float = DIP_AT, z: float = DIP_Z):
 
 
 def solve(overrides: dict, guess: str, N: int) -> dict:
-    from ..backends import get_solver
-    from ..metrics import compute_metrics
-    from ..parameters import load_params
-    from ..problems import make_problem
+    """One cell, run as the sweep runs it (``methods.runner.execute``: the record's success
+    test, dense metrics and re-simulation), with the OCP's initial guess replaced for ``z dip``."""
+    from ..runner import execute, resolve
     from ..transcriptions import METHODS
 
-    ocp = make_problem("cdpr", load_params(overrides=overrides or None), "tension_rate")
+    cell = resolve({"problem": "cdpr", "objective": "tension_rate", "method": "hermite_simpson",
+                    "solver": "casadi_ipopt", "nodes": N, "tolerances": "tight", "repeats": 1, **overrides})
     if guess == "z dip":
-        ocp = dataclasses.replace(ocp, guess=dip_guess(ocp))
-    tr = METHODS["hermite_simpson"](ocp, N)
-    prepared = get_solver("casadi_ipopt").prepare(tr, "tight")
-    res = prepared.solve()
-    sol = prepared.nlp.unpack(res.w)
-    traj = tr.trajectory(sol)
-    m = compute_metrics(traj, ocp)
-    u = np.asarray(traj.u_points, float)
-    x = np.asarray(traj.x_points, float)
+        ocp = dataclasses.replace(cell.ocp, guess=dip_guess(cell.ocp))
+        cell = dataclasses.replace(cell, ocp=ocp, transcription=METHODS["hermite_simpson"](ocp, N))
+    out, arrays = execute(cell)
+    if arrays is None:
+        raise RuntimeError(f"j2_optima: {guess} guess at N = {N} failed: {out.get('error')}")
+    ocp = cell.ocp
+    u, x = np.asarray(arrays["u_points"], float), np.asarray(arrays["x_points"], float)
     z, fz, T = ocp.state_names.index("z"), ocp.control_names.index("Fz"), list(ocp.tension_controls)
-    viol = prepared.nlp.violation(res.w, res.g)
-    from ..record import is_success
-
-    return {"guess": guess, "N": N, "status": res.status, "success": bool(is_success(res.converged, viol)),
-            "iterations": res.iterations, "J2": res.cost, "J2_dense": m["J2_dense"], "J1_dense": m["J1_dense"],
-            "z_min": float(x[z].min()), "Fz_min": float(u[fz].min()), "Fz_max": float(u[fz].max()),
-            "T_min": float(u[T].min()), "T_max": float(u[T].max()), "resim_final_err": m["resim_final_err"]}
+    return {"guess": guess, "N": N, "status": out["status"], "success": bool(out["success"]),
+            "iterations": out["iterations"], "J2": out["cost"], "J2_dense": out["J2_dense"],
+            "J1_dense": out["J1_dense"], "z_min": float(x[z].min()), "Fz_min": float(u[fz].min()),
+            "Fz_max": float(u[fz].max()), "T_min": float(u[T].min()), "T_max": float(u[T].max()),
+            "resim_final_err": out["resim_final_err"]}
 
 
 def run(nodes=NODES, blocks=None, stream=None) -> list[dict]:
