@@ -86,16 +86,14 @@ class CasadiPrepared(Prepared):
         sc = self.scaling
         self._solver_bounds = ((self.x0, self.lbx, self.ubx) if sc is None else
                                (sc.to_scaled(self.x0), sc.to_scaled(self.lbx), sc.to_scaled(self.ubx)))
-        self._nlpsol_args = None
-        self.nlpsol_arguments()  # converted here, at build
+        # the nlpsol call's numeric arguments as CasADi DMs, converted once here, at build
+        # (converting NumPy arrays at every call cost ~0.2 ms of a 15 ms solve)
+        x0, lbx, ubx = self._solver_bounds
+        self._nlpsol_args = {k: ca.DM(np.asarray(v, dtype=float)) for k, v in
+                             (("x0", x0), ("lbx", lbx), ("ubx", ubx), ("lbg", self.lbg), ("ubg", self.ubg))}
 
     def nlpsol_arguments(self) -> dict:
-        """The numeric arguments of the nlpsol call, in IPOPT's (scaled) variables, as CasADi DMs
-        (converted once: converting NumPy arrays at every call cost ~0.2 ms of a 15 ms solve)."""
-        if getattr(self, "_nlpsol_args", None) is None:
-            x0, lbx, ubx = self._solver_bounds
-            self._nlpsol_args = {k: ca.DM(np.asarray(v, dtype=float)) for k, v in
-                                 (("x0", x0), ("lbx", lbx), ("ubx", ubx), ("lbg", self.lbg), ("ubg", self.ubg))}
+        """The numeric arguments of the nlpsol call, in IPOPT's (scaled) variables."""
         return self._nlpsol_args
 
     def solve(self) -> SolveResult:
