@@ -77,15 +77,21 @@ fi
 # --- Python packages: reinstall only when the inputs of the install change ----------------
 # The stamp covers the lock, pyproject and the set of top-level packages: setuptools' editable
 # install maps only the top-level packages that existed when it ran (e.g. methods/).
-stamp_new=$( { cat requirements.lock pyproject.toml; "$VENV/bin/python" -V; ls -d methods*/ 2>/dev/null || true; } | sha256sum | cut -d' ' -f1)
+stamp_new=$( { cat requirements-bootstrap.lock requirements.lock pyproject.toml; "$VENV/bin/python" -V; ls -d methods*/ 2>/dev/null || true; } | sha256sum | cut -d' ' -f1)
+# uv installs a lock in seconds where pip takes over a minute (parallel downloads and unpacking);
+# it comes from its own hash-checked lock, and compiles the bytecode up front as pip does, so no
+# first import of a run pays for it
+uv_install() { "$VENV/bin/uv" pip install --python "$VENV/bin/python" --compile-bytecode "$@"; }
+NET_ERRORS='NewConnectionError|Failed to establish a new connection|Name or service not known|Temporary failure in name resolution|Network is unreachable|ConnectTimeout|ProxyError|Could not fetch URL|Failed to fetch|error sending request|dns error|Could not connect'
 if [[ $(cat "$VENV/.bootstrap-stamp" 2>/dev/null) != "$stamp_new" ]]; then
     log=$VENV/pip-install.log
     # The lock pins every package (the runtime dependencies and every extra) with its hashes,
     # checked by --require-hashes; the project itself then goes in editable, without
     # dependencies (all in the lock) and with the lock's setuptools as its build backend.
-    if ! { "$VENV/bin/python" -m pip install --require-hashes -r requirements.lock &&
-           "$VENV/bin/python" -m pip install --no-deps --no-build-isolation -e .; } >"$log" 2>&1; then
-        if grep -qE 'NewConnectionError|Failed to establish a new connection|Name or service not known|Temporary failure in name resolution|Network is unreachable|ConnectTimeout|ProxyError|Could not fetch URL' "$log"; then
+    if ! { "$VENV/bin/python" -m pip install -q --require-hashes -r requirements-bootstrap.lock &&
+           uv_install --require-hashes -r requirements.lock &&
+           uv_install --no-deps --no-build-isolation -e .; } >"$log" 2>&1; then
+        if grep -qE "$NET_ERRORS" "$log"; then
             echo "bootstrap: cannot reach the Python package index (pip failed to connect; see $log)." >&2
         else
             tail -n 20 "$log" >&2
@@ -105,7 +111,7 @@ if ((PEERS)); then
     peers_new=$( { cat requirements.lock requirements-peers.lock; "$VENV/bin/python" -V; } | sha256sum | cut -d' ' -f1)
     if [[ $(cat "$VENV/.bootstrap-peers-stamp" 2>/dev/null) != "$peers_new" ]]; then
         log=$VENV/pip-install-peers.log
-        if ! "$VENV/bin/python" -m pip install --require-hashes -r requirements-peers.lock >"$log" 2>&1; then
+        if ! uv_install --require-hashes -r requirements-peers.lock >"$log" 2>&1; then
             tail -n 20 "$log" >&2
             echo "bootstrap: pip install of the peers failed; full log in $log." >&2
             exit 1

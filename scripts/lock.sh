@@ -3,7 +3,9 @@
 #   requirements.lock        pyproject.toml with every extra (`dev`), plus setuptools (to build
 #                            the editable install without network in --no-build-isolation)
 #   requirements-peers.lock  the optional peers of the work-precision study, on top of it
-# scripts/bootstrap.sh installs them with `pip install --require-hashes`. Existing pins are
+#   requirements-bootstrap.lock  uv itself (this UV_VERSION), the installer of the two above
+# scripts/bootstrap.sh installs uv with `pip install --require-hashes`, then the locks with
+# `uv pip install --require-hashes`. Existing pins are
 # kept where they still satisfy pyproject.toml (-c), so results do not move by accident; to
 # move a package, delete its line from the lock first. Review the `git diff` of the locks.
 set -euo pipefail
@@ -22,5 +24,6 @@ echo "setuptools>=68" | "$uv" pip compile pyproject.toml - --extra dev -c "$tool
     -o requirements.lock
 printf 'drake\ngekko\ndymos\n' | "$uv" pip compile - -c requirements.lock -c "$tool/peers.pins" "${common[@]}" \
     -o requirements-peers.lock
+echo "uv==$UV_VERSION" | "$uv" pip compile - "${common[@]}" -o requirements-bootstrap.lock
 echo "lock: wrote requirements.lock ($(grep -cE '^[A-Za-z0-9]' requirements.lock) packages) and" \
      "requirements-peers.lock ($(grep -cE '^[A-Za-z0-9]' requirements-peers.lock))"

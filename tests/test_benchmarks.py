@@ -80,6 +80,18 @@ def test_time_solves_without_warmup(fake_timed):
     assert solve.calls == 3 and out["t_first_s"] == 0.2 and out["t_solve_s"] == 0.4
 
 
+def test_time_solves_prior_solve_judges_the_budget(fake_timed):
+    """Without a warm-up, the caller's prior solve (an adaptive method's final-mesh solve)
+    decides how many repeats fit in the budget, as a warm-up would: 10 s / 4 s -> 2."""
+    fake_timed["durations"] = [4.0] * 10
+    solve = _Solve()
+    out = common.time_solves(solve, repeats=5, budget_s=10.0, warmup=False, prior_s=4.0)
+    assert solve.calls == 2 and out["n_timed"] == 2
+    solve = _Solve()
+    out = common.time_solves(solve, repeats=5, budget_s=1.0, warmup=False, prior_s=4.0)
+    assert solve.calls == 1 and out["n_timed"] == 1  # at least one
+
+
 def test_loglog_slope():
     n = np.array([10, 20, 40, 80])
     assert common.loglog_slope(n, 3e-3 * n ** 1.5) == pytest.approx(1.5)

@@ -16,7 +16,8 @@ What is timed is what a user of each method waits for (``t_answer_s``):
   ``hermite_simpson_adaptive``): the whole mesh-refinement loop, every build, solve and error
   estimate (``methods.transcriptions.mesh_refinement.refine``), as GPOPS-II's reported run
   time includes its mesh refinement: one warm-up loop, then the median of up to ``repeats``
-  loops (``t_total_s``). Its ``t_solve_s`` is the final mesh's last solve, for reference.
+  loops (``t_total_s``; a warm-up loop longer than ``budget_s`` is the one measurement, as a
+  fixed mesh's warm-up solve). Its ``t_solve_s`` is the final mesh's last solve, for reference.
   ``node_caps`` (solver or method -> the largest N, the sweep's ``node_caps``) bound the
   refined meshes as in the sweep; a loop stopped by the cap or by ``mesh_max_iter``
   (``mesh_converged`` false) is not the refined answer, and the findings say so.
@@ -27,6 +28,7 @@ What is timed is what a user of each method waits for (``t_answer_s``):
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import sys
 import time
@@ -41,8 +43,10 @@ DEFAULTS = {
     "objectives": ["tension", "tension_rate"],
     "tolerances": ["tight", "paper"],
     "N": 10,
-    "repeats": 5,
-    "budget_s": 5.0,
+    # up to 3 timed solves (or loops) after the warm-up, within 2 s judged by it: a median of
+    # three per cell and run, and two runs, for a ranking check (about 5 min in all, alone)
+    "repeats": 3,
+    "budget_s": 2.0,
     "runs": 2,
     "timeout_s": 300.0,
     # solver or method -> the largest N of any mesh (the sweep's node_caps); {} = none
@@ -96,11 +100,13 @@ def measure(task: Mapping) -> dict:
         return refine(cell.transcription, backend, task["tolerances"], max_nodes=task.get("max_nodes"))
 
     t0 = time.perf_counter()
-    ref = loop()  # the warm-up loop
+    ref = loop()  # the warm-up loop ...
     first = time.perf_counter() - t0
-    n = max(1, min(int(task["repeats"]), int(float(task["budget_s"]) // max(first, 1e-9))))
     totals = []
-    for _ in range(n):
+    if first > float(task.get("single_solve_above_s", math.inf)):
+        totals.append(ref.t_total_s)  # ... or, longer than this, the one measurement (as a fixed mesh's)
+    n = max(1, min(int(task["repeats"]), int(float(task["budget_s"]) // max(first, 1e-9))))
+    while len(totals) < n:
         ref = loop()
         totals.append(ref.t_total_s)
     res, prepared = ref.result, ref.prepared

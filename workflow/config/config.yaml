@@ -104,7 +104,8 @@ sensitivity:
   solvers: [casadi_ipopt]
   objectives: [tension, tension_rate]
   nodes: [10, 80]
-  repeats: 1              # its table reads costs and states, no timing
+  repeats: 1              # its table reads costs and states, no timing: a budget below any
+  repeat_budget_s: 0.001  # solve's time makes the first solve the one measurement (no warm-up)
   # every setting also under the physical sign, at the paper's N (each paper number's verdict says
   # inside or outside each sign's envelope; the physical default is the `cable_sign` setting)
   other_signs: {physical: [10]}
