@@ -80,16 +80,21 @@ def test_time_solves_without_warmup(fake_timed):
     assert solve.calls == 3 and out["t_first_s"] == 0.2 and out["t_solve_s"] == 0.4
 
 
-def test_time_solves_prior_solve_judges_the_budget(fake_timed):
+def test_time_solves_prior_solve_stands_in_for_the_warm_up(fake_timed):
     """Without a warm-up, the caller's prior solve (an adaptive method's final-mesh solve)
-    decides how many repeats fit in the budget, as a warm-up would: 10 s / 4 s -> 2."""
+    decides how many repeats fit in the budget, as a warm-up would (10 s / 4 s -> 2), and
+    above ``single_solve_above_s`` it is the one measurement (no solve here at all)."""
     fake_timed["durations"] = [4.0] * 10
     solve = _Solve()
-    out = common.time_solves(solve, repeats=5, budget_s=10.0, warmup=False, prior_s=4.0)
-    assert solve.calls == 2 and out["n_timed"] == 2
+    out = common.time_solves(solve, repeats=5, budget_s=10.0, warmup=False, prior=("prior", 4.0, 2.0))
+    assert solve.calls == 2 and out["n_timed"] == 2 and out["warmup"] and out["t_first_s"] == 4.0
     solve = _Solve()
-    out = common.time_solves(solve, repeats=5, budget_s=1.0, warmup=False, prior_s=4.0)
+    out = common.time_solves(solve, repeats=5, budget_s=1.0, warmup=False, prior=("prior", 4.0, 2.0))
     assert solve.calls == 1 and out["n_timed"] == 1  # at least one
+    solve = _Solve()
+    out = common.time_solves(solve, repeats=5, budget_s=1.0, single_solve_above_s=1.0, warmup=False,
+                             prior=("prior", 4.0, 2.0))
+    assert solve.calls == 0 and out["result"] == "prior" and out["t_solve_s"] == 4.0 and not out["warmup"]
 
 
 def test_loglog_slope():

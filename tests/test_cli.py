@@ -296,6 +296,12 @@ def test_adaptive_final_mesh_solve_is_the_warm_up(monkeypatch):
     r, _ = run_cell({**SMALL, "method": "hermite_simpson_adaptive", "repeats": 2}, isolate=False)
     assert r["status"] == "Solve_Succeeded" and r["repeats"] == 2
     assert len(calls) == r["mesh_iterations"] + 2 and r["diagnostics"]["warmup"] is True
+    # a budget below the final-mesh solve: that solve is the one measurement, nothing re-solved
+    calls.clear()
+    r, _ = run_cell({**SMALL, "method": "hermite_simpson_adaptive", "repeats": 2, "repeat_budget": 1e-9}, isolate=False)
+    assert r["status"] == "Solve_Succeeded" and r["repeats"] == 1 and r["diagnostics"]["warmup"] is False
+    assert len(calls) == r["mesh_iterations"]
+    assert r["t_solve_s"] == r["diagnostics"]["mesh_history"][-1]["t_solve_s"]
 
 
 def test_bad_repeat_budget_exits_2():

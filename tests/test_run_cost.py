@@ -46,6 +46,12 @@ def test_cell_costs_read_the_records_own_clocks(tmp_path):
     assert cell_cost(rec) == {"build": 0.5, "warmup": 0.25, "timed": 0.1 + 0.2, "stage_check": 0.01, "stage_replay": 0.3}
     adaptive = {"status": "Solve_Succeeded", "t_total_s": 4.0, "diagnostics": {"t_solve_all_s": [1.0]}}
     assert cell_cost(adaptive)["timed"] == 5.0 and cell_cost(adaptive)["build"] == 0.0
+    # the warm-up was the one measurement (warmup false): counted once, in the timed solves
+    single = {**rec, "diagnostics": {**rec["diagnostics"], "t_warmup_s": 0.1, "t_solve_all_s": [0.1], "warmup": False}}
+    assert cell_cost(single)["warmup"] == 0.0 and cell_cost(single)["timed"] == 0.1
+    # an adaptive cell's warm-up is its loop's solve of the final mesh, inside t_total_s
+    loop_warm = {**adaptive, "diagnostics": {"t_warmup_s": 0.7, "t_solve_all_s": [1.0], "warmup": True}}
+    assert cell_cost(loop_warm)["timed"] == 5.0
     p = tmp_path / "runs/cdpr/tension/lgr/casadi_ipopt/paper-tight/N10.json"
     p.parent.mkdir(parents=True)
     p.write_text(json.dumps(rec))

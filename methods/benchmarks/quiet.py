@@ -15,9 +15,9 @@ What is timed is what a user of each method waits for (``t_answer_s``):
 - an adaptive method (``lgr_adaptive``, GPOPS-II's hp-adaptive LGR, and
   ``hermite_simpson_adaptive``): the whole mesh-refinement loop, every build, solve and error
   estimate (``methods.transcriptions.mesh_refinement.refine``), as GPOPS-II's reported run
-  time includes its mesh refinement: one warm-up loop, then the median of up to ``repeats``
-  loops (``t_total_s``; a warm-up loop longer than ``budget_s`` is the one measurement, as a
-  fixed mesh's warm-up solve). Its ``t_solve_s`` is the final mesh's last solve, for reference.
+  time includes its mesh refinement: a warm-up of the loop's first mesh (build, solve, error
+  estimate), then the median of up to ``repeats`` loops, as many as fit in ``budget_s``
+  judged by the first (at least one; ``t_total_s``). Its ``t_solve_s`` is the final mesh's last solve, for reference.
   ``node_caps`` (solver or method -> the largest N, the sweep's ``node_caps``) bound the
   refined meshes as in the sweep; a loop stopped by the cap or by ``mesh_max_iter``
   (``mesh_converged`` false) is not the refined answer, and the findings say so.
@@ -28,7 +28,6 @@ What is timed is what a user of each method waits for (``t_answer_s``):
 from __future__ import annotations
 
 import argparse
-import math
 import statistics
 import sys
 import time
@@ -99,13 +98,16 @@ def measure(task: Mapping) -> dict:
     def loop():
         return refine(cell.transcription, backend, task["tolerances"], max_nodes=task.get("max_nodes"))
 
-    t0 = time.perf_counter()
-    ref = loop()  # the warm-up loop ...
-    first = time.perf_counter() - t0
-    totals = []
-    if first > float(task.get("single_solve_above_s", math.inf)):
-        totals.append(ref.t_total_s)  # ... or, longer than this, the one measurement (as a fixed mesh's)
-    n = max(1, min(int(task["repeats"]), int(float(task["budget_s"]) // max(first, 1e-9))))
+    # the warm-up: the loop's first mesh alone (build, solve, error estimate), so the first-call
+    # costs of a fresh process (solver plug-ins, allocations) fall outside the timed loops
+    # without a whole warm-up loop; then up to ``repeats`` loops, as many as fit in ``budget_s``
+    # judged by the first (at least one)
+    tr0 = cell.transcription
+    warm = backend.prepare(tr0, task["tolerances"])
+    tr0.mesh_errors(warm.nlp.unpack(warm.solve().w))
+    ref = loop()
+    totals = [ref.t_total_s]
+    n = max(1, min(int(task["repeats"]), int(float(task["budget_s"]) // max(totals[0], 1e-9))))
     while len(totals) < n:
         ref = loop()
         totals.append(ref.t_total_s)
@@ -113,9 +115,8 @@ def measure(task: Mapping) -> dict:
     viol = prepared.nlp.violation(res.w, res.g)
     last = ref.history[-1]
     return {"status": str(res.status), "success": bool(is_success(res.converged, viol)), "cost": float(res.cost),
-            "n_var": int(prepared.nlp.n_var), "t_build_s": ref.t_build_s, "t_solve_s": last["t_iteration_s"]
-            - last["t_build_s"], "t_total_s": statistics.median(totals), "t_total_min_s": min(totals),
-            "t_total_max_s": max(totals), "t_answer_s": statistics.median(totals), "repeats": n,
+            "n_var": int(prepared.nlp.n_var), "t_build_s": ref.t_build_s, "t_solve_s": last["t_solve_s"],
+            "t_total_s": statistics.median(totals), "t_total_min_s": min(totals), "t_total_max_s": max(totals), "t_answer_s": statistics.median(totals), "repeats": n,
             "N_final": int(last["N"]), "mesh_iterations": len(ref.history), "mesh_converged": bool(ref.mesh_converged),
             "mesh_stop": str(ref.stop), "max_violation": float(viol)}
 

@@ -14,7 +14,7 @@ Two sources:
   the run's span is from the earliest start (end - s) to the latest end.
 - The run records (``<results>/runs``, ``<results>/variants/*/runs``, ``<results>/adaptive``):
   what each cell's own clocks say it spent on the build (``t_build_s``), the warm-up solve
-  (``diagnostics.t_warmup_s``), the timed solves (``diagnostics.t_solve_all_s``; an adaptive
+  (``diagnostics.t_warmup_s``, unless ``diagnostics.warmup`` says there was none of its own), the timed solves (``diagnostics.t_solve_all_s``; an adaptive
   cell: its whole refinement loop, ``t_total_s``) and the stages after them
   (``diagnostics.t_stages_s``: the KKT check, the dense metrics and re-simulation, the MuJoCo
   replay), by block of the full config and N. Blocks: ``main`` (the paper's sign, ``tight``,
@@ -105,8 +105,13 @@ def cell_cost(rec: dict) -> dict:
     stages = d.get("t_stages_s") or {}
     build = _float(rec.get("t_build_s"))
     warm = _float(d.get("t_warmup_s"))
+    adaptive = rec.get("t_total_s") is not None
+    if "warmup" in d and (not d["warmup"] or adaptive):
+        # no solve of its own: the first timed solve was the one measurement (warmup false), or
+        # an adaptive cell's warm-up was its loop's solve of the final mesh, inside t_total_s
+        warm = 0.0
     timed = sum(_float(t) for t in (d.get("t_solve_all_s") or []))
-    if rec.get("t_total_s") is not None:  # an adaptive cell: the refinement loop (its builds and solves)
+    if adaptive:  # an adaptive cell: the refinement loop (its builds and solves)
         loop = _float(rec.get("t_total_s"))
         build, warm, timed = 0.0, 0.0, loop + timed + (warm if warm == warm else 0.0)
     vals = {"build": build, "warmup": warm, "timed": timed, **{f"stage_{k}": _float(v) for k, v in stages.items()}}

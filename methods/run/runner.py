@@ -24,7 +24,7 @@ derivative set-up, solver creation); then one warm-up solve and ``repeats`` time
 ``prepared.solve()``, from the same initial guess (with ``repeat_budget`` S, no more timed
 solves than fit in S seconds judged by the warm-up, at least one; a warm-up longer than S is
 the one measurement; an adaptive method's warm-up is its refinement loop's solve of the final
-mesh; the record's ``repeats`` is the number timed); ``t_solve_s`` is their median (min and max
+mesh (so that one too is the measurement when longer than S); the record's ``repeats`` is the number timed); ``t_solve_s`` is their median (min and max
 recorded, all of them in ``diagnostics``), ``t_solver_own_s`` the median of the solver's own
 reported time. The last solve is the one measured. The verdicts are computed the same way
 for every solver (``methods.run.record.verdict``, docs/record.md "Verdicts"): ``nlp_success``
@@ -311,11 +311,11 @@ def execute(cell: Cell, report=None, prepared=None) -> tuple[dict, dict | None]:
 
     try:
         backend = get_solver(spec["solver"])  # imports the back end: not timed
-        tr, mesh_arrays = cell.transcription, {}
+        tr, mesh_arrays, prior = cell.transcription, {}, None
         adaptive = bool(getattr(tr, "adaptive", False))
         if adaptive:  # mesh iterations first; the final mesh is timed below
             from methods.transcriptions.mesh_refinement import adaptive_stage
-            prepared, tr, mesh_arrays = adaptive_stage(tr, backend, spec["tolerances"], out, tell,
+            prepared, tr, mesh_arrays, prior = adaptive_stage(tr, backend, spec["tolerances"], out, tell,
                                                        max_nodes=spec["max_nodes"])
             out["mesh_converged"] = bool(out["diagnostics"]["mesh_converged"])
         else:
@@ -332,19 +332,15 @@ def execute(cell: Cell, report=None, prepared=None) -> tuple[dict, dict | None]:
         # warm-up longer than the budget is the one measurement; an adaptive method's warm-up
         # is the refinement loop's solve of its final mesh (diagnostics.warmup, docs/record.md)
         budget = math.inf if spec["repeat_budget"] is None else float(spec["repeat_budget"])
-        if adaptive:
-            last = out["diagnostics"]["mesh_history"][-1]
-            tim = time_solves(prepared.solve, spec["repeats"], budget, warmup=False,
-                              prior_s=last["t_iteration_s"] - last["t_build_s"])
-        else:
-            tim = time_solves(prepared.solve, spec["repeats"], budget, single_solve_above_s=budget)
+        tim = time_solves(prepared.solve, spec["repeats"], budget, single_solve_above_s=budget,
+                          warmup=not adaptive, prior=prior)
         res = tim["result"]
         out.update(t_solve_s=tim["t_solve_s"], t_solve_min_s=tim["t_solve_min_s"], t_solve_max_s=tim["t_solve_max_s"],
                    t_solver_own_s=tim["t_solver_own_s"], repeats=tim["n_timed"], status=str(res.status), converged=bool(res.converged),
                    iterations=int(res.iterations), cost=float(res.cost))
         out["diagnostics"].update(t_solve_all_s=tim["series"]["t_solve_s"],
                                   t_solver_own_all_s=tim["series"]["t_solver_own_s"],
-                                  t_warmup_s=tim["t_first_s"], warmup=bool(tim["warmup"] or adaptive), repeats_requested=spec["repeats"],
+                                  t_warmup_s=tim["t_first_s"], warmup=tim["warmup"], repeats_requested=spec["repeats"],
                                   repeat_budget_s=spec["repeat_budget"], solver_extra=jsonable(res.extra))
         if cell.ocp.parameters:  # the parameters of the solution: free ones optimised (docs/ocp.md)
             solved = tr.parameter_solution(prepared.nlp.unpack(res.w))

@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from methods.run.timing import timed
+
 
 @dataclass
 class Refinement:
@@ -40,6 +42,10 @@ class Refinement:
     history: list[dict] = field(default_factory=list)  # one entry per mesh iteration
     #: why the loop ended: "tolerance", "mesh_max_iter", "not_converged" or "node_cap"
     stop: str | None = None
+    #: the loop's solve of the final mesh: wall and CPU seconds (the runner's warm-up, or its
+    #: one measurement when longer than the repeat budget)
+    t_solve_s: float = float("nan")
+    t_solve_cpu_s: float = float("nan")
 
 
 def refine(transcription, backend, tolerances: str = "tight", report=None, max_nodes: int | None = None
@@ -58,7 +64,7 @@ def refine(transcription, backend, tolerances: str = "tight", report=None, max_n
         start = time.perf_counter()
         prepared = backend.prepare(tr, tolerances)
         t_build = time.perf_counter() - start
-        res = prepared.solve()
+        res, t_solve, c_solve = timed(prepared.solve)
         values = prepared.nlp.unpack(res.w)
         errors = tr.mesh_errors(values)
         # the junction criterion (option ``junctions``): None when off or without multipliers
@@ -69,7 +75,7 @@ def refine(transcription, backend, tolerances: str = "tight", report=None, max_n
         history.append({"iteration": it, "N": int(tr.N), "n_intervals": int(tr.n_intervals),
                         "error_max": float(np.max(errors)), "status": str(res.status),
                         "converged": bool(res.converged), "nlp_iterations": int(res.iterations),
-                        "cost": float(res.cost), "t_build_s": t_build,
+                        "cost": float(res.cost), "t_build_s": t_build, "t_solve_s": t_solve,
                         "t_iteration_s": t_iter,
                         "junction_splits": None if split is None else int(np.count_nonzero(split)),
                         "mesh": {**{k: np.asarray(v) for k, v in table.items()}, "error": np.asarray(errors, float)}})
@@ -86,7 +92,7 @@ def refine(transcription, backend, tolerances: str = "tight", report=None, max_n
         tr = new
         it += 1
     return Refinement(transcription=tr, prepared=prepared, result=res, t_build_s=t_build, t_total_s=t_total,
-                      mesh_converged=done, history=history, stop=stop)
+                      mesh_converged=done, history=history, stop=stop, t_solve_s=t_solve, t_solve_cpu_s=c_solve)
 
 
 def summary(history: list[dict]) -> list[dict]:
@@ -116,7 +122,8 @@ def history_arrays(ref: Refinement) -> dict[str, np.ndarray]:
 def adaptive_stage(transcription, backend, tolerances: str, out: dict, tell=None, max_nodes: int | None = None):
     """The runner's stage for an adaptive method: run the loop and fill ``out`` (the record
     fields so far) with the mesh fields; returns (the final mesh's prepared NLP, its
-    transcription, the mesh history arrays)."""
+    transcription, the mesh history arrays, the loop's solve of it as ``time_solves``' ``prior``:
+    (result, wall s, CPU s))."""
     diag = out.setdefault("diagnostics", {})
 
     def progress(hist):
@@ -133,4 +140,4 @@ def adaptive_stage(transcription, backend, tolerances: str, out: dict, tell=None
     if ref.stop == "node_cap":
         diag["note"] = (f"mesh refinement stopped at N = {ref.transcription.N}: the next mesh is above the node cap "
                         f"{max_nodes} of the solver")
-    return ref.prepared, ref.transcription, history_arrays(ref)
+    return ref.prepared, ref.transcription, history_arrays(ref), (ref.result, ref.t_solve_s, ref.t_solve_cpu_s)

@@ -97,9 +97,10 @@ rule solve_mesh_tol:
     threads: 1
     params:
         # the equal-accuracy table reads the refinement loop's time (t_total_s), not the final
-        # mesh's timed repeats: one after the warm-up (docs/performance.md, "Reproduction cost")
+        # mesh's timed repeats: a budget below any solve makes the loop's own solve of its
+        # final mesh the one measurement, nothing re-solved (docs/performance.md, "Reproduction cost")
         repeats=1,
-        budget="",
+        budget=" --repeat-budget 0.001",
         timeout=config["timeout_s"],
         py=PY,
     shell:
@@ -128,9 +129,11 @@ rule solve_reference:
         timeout=config["timeout_s"],
         py=PY,
     shell:
+        # the table reads the reference's cost only: one solve (a budget below any solve's time)
         "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 {params.py} -m methods solve"
         " --problem cdpr --objective {wildcards.objective} --method hermite_simpson --solver casadi_ipopt"
-        " --nodes {wildcards.N} --cable-sign paper --tolerances tight --repeats 1 --timeout {params.timeout}"
+        " --nodes {wildcards.N} --cable-sign paper --tolerances tight --repeats 1 --repeat-budget 0.001"
+        " --timeout {params.timeout}"
         " --out {output.record} > {log} 2>&1"
 
 
