@@ -199,8 +199,9 @@ def cell_timing(config: Mapping[str, Any], cell: Mapping[str, Any]) -> tuple[int
     key = tuple(str(cell.get(k, "")) for k in CELL_KEYS)
     found = []
     for sweep in (config.get("sweeps") or {}).values():
-        sw = {**AXIS_DEFAULTS, **sweep}
-        if (str(sw.get("variant") or ""), str(cell.get("problem", config.get("problem", "cdpr")))) != (key[7], key[0]):
+        sw = {**AXIS_DEFAULTS, PROBLEMS_AXIS: [config.get("problem", "cdpr")], **sweep}
+        # the sweep's own problems and variant (as ``cells`` makes them), not the cell's
+        if str(sw.get("variant") or "") != key[7] or key[0] not in map(str, sw[PROBLEMS_AXIS]):
             continue
         if (key[1] in map(str, sw["objectives"]) and key[2] in map(str, sw["methods"]) and key[3] in map(str, sw["solvers"])
                 and key[4] in map(str, sw["cable_sign"]) and key[5] in map(str, sw["tolerances"])

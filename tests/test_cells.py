@@ -1,0 +1,204 @@
+"""The sweep's cell planning in-process (methods/sweep/cells.py): the command each cell is
+solved by, the node caps, the timing of a cell and the config validation's every branch.
+
+These run in this process (no Snakemake, no CLI subprocess), so a mutation tool that mutates
+the package in memory (scripts/mutation.sh) sees them fail; the end-to-end checks of the same
+paths, through Snakemake and the CLI, are in test_batch.py, test_workflow.py and
+test_reliability.py."""
+
+import copy
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+from methods.cli import build_parser, spec_from_args
+from methods.problems.cdpr.parameters import ConfigError
+from methods.sweep.cells import (MAX_LIMIT_S, cell_timing, cells, check_config, check_node_caps, node_cap,
+                                 sensitivity_cells, solve_argv)
+
+ROOT = Path(__file__).resolve().parent.parent
+CI = yaml.safe_load((ROOT / "workflow" / "config" / "ci.yaml").read_text())
+FULL = yaml.safe_load((ROOT / "workflow" / "config" / "config.yaml").read_text())
+
+
+def _parsed(argv: list[str]) -> dict:
+    return spec_from_args(build_parser().parse_args(["solve", *argv]))
+
+
+# --- the command of a cell ------------------------------------------------------------------
+@pytest.mark.parametrize("pick", [
+    lambda c: c["N"] == 10 and c["solver"] == "scipy_slsqp" and c["method"] == "lgr" and c["cable_sign"] == "physical",
+    lambda c: c["N"] == 320 and c["method"] == "bspline" and c["solver"] == "pyomo_ipopt",
+    lambda c: c["method"] == "lgr_adaptive" and c["tolerances"] == "paper",
+    lambda c: c.get("variant") == "real" and c["objective"] == "tension_rate",
+])
+def test_solve_argv_parses_back_to_its_cell(pick):
+    """Every field of the cell, its node cap, repeats, repeat budget and time limit arrive in
+    the CLI's spec under their own names: the argv is the cell's, flag by flag."""
+    cell = next(c for c in cells(FULL) if pick(c))
+    spec = _parsed(solve_argv(FULL, cell, "out/x.json"))
+    assert (spec["problem"], spec["objective"], spec["method"], spec["solver"], spec["nodes"], spec["cable_sign"],
+            spec["tolerances"]) == (cell["problem"], cell["objective"], cell["method"], cell["solver"], cell["N"],
+                                     cell["cable_sign"], cell["tolerances"])
+    assert spec["max_nodes"] == node_cap(FULL, cell["method"], cell["solver"], cell["problem"])
+    repeats, budget = cell_timing(FULL, cell)
+    assert (spec["repeats"], spec["repeat_budget"]) == (repeats, budget)
+    assert spec["timeout"] == FULL["timeout_s"]
+    assert (spec["variant"] or "") == (cell.get("variant") or "")
+
+
+def test_solve_argv_without_a_budget_or_timeout_uses_the_defaults():
+    cfg = {k: v for k, v in CI.items() if k not in ("repeat_budget_s", "timeout_s")}
+    cell = cells(cfg)[0]
+    argv = solve_argv(cfg, cell, "o.json")
+    assert "--repeat-budget" not in argv and argv[argv.index("--timeout") + 1] == "600"
+    assert argv[-2:] == ["--out", "o.json"]
+
+
+# --- node caps --------------------------------------------------------------------------------
+def test_node_cap_is_the_smallest_of_solver_method_and_problem_caps():
+    cfg = {"node_caps": {"casadi_ipopt": 320, "lgr": 80, "glider": {"casadi_ipopt": 40, "bspline": 20}}}
+    assert node_cap(cfg, "trapezoid", "casadi_ipopt") == 320
+    assert node_cap(cfg, "lgr", "casadi_ipopt") == 80
+    assert node_cap(cfg, "trapezoid", "casadi_ipopt", "glider") == 40  # the problem's solver cap
+    assert node_cap(cfg, "bspline", "pyomo_ipopt", "glider") == 20  # the problem's method cap
+    assert node_cap(cfg, "bspline", "pyomo_ipopt", "cdpr") == node_cap(cfg, "bspline", "pyomo_ipopt") == 10**9
+    assert node_cap({}, "lgr", "casadi_ipopt") == 10**9
+
+
+@pytest.mark.parametrize("caps, words", [
+    ([1, 2], ["node_caps", "mapping"]),
+    ({"casadi_ipopt": 1}, ["node_caps.casadi_ipopt", ">= 2", "1"]),
+    ({"casadi_ipopt": True}, ["node_caps.casadi_ipopt", ">= 2"]),
+    ({"casadi_ipopt": 2.5}, ["node_caps.casadi_ipopt", ">= 2"]),
+    ({"rk4": 10}, ["rk4"]),
+    ({"cdpr": {"rk4": 10}}, ["node_caps.cdpr.rk4", "unknown solver or method", "casadi_ipopt"]),
+    ({"cdpr": {"lgr": -1}}, ["node_caps.cdpr.lgr", ">= 0", "-1"]),
+    ({"cdpr": {"lgr": False}}, ["node_caps.cdpr.lgr", ">= 0"]),
+    ({"cdpr": {"casadi_ipopt": 1.5}}, ["node_caps.cdpr.casadi_ipopt", ">= 0"]),
+])
+def test_bad_node_caps_are_named(caps, words):
+    with pytest.raises(ConfigError) as err:
+        check_node_caps(caps)
+    for w in words:
+        assert w in str(err.value)
+
+
+def test_node_caps_boundaries_and_later_entries_are_checked():
+    check_node_caps({"casadi_ipopt": 2, "cdpr": {"lgr": 0, "scipy_slsqp": 1}, "lgr": 80})
+    # an entry after a valid problem block is still checked (the loop goes on past it)
+    with pytest.raises(ConfigError, match="node_caps.lgr"):
+        check_node_caps({"cdpr": {"lgr": 10}, "lgr": 1})
+    with pytest.raises(ConfigError, match="sub.casadi_ipopt"):
+        check_node_caps({"casadi_ipopt": 0}, where="sub")
+
+
+# --- the timing of a cell -------------------------------------------------------------------
+def test_cell_timing_defaults_and_the_most_demanding_sweep():
+    axes = {k: v for k, v in CI["sweeps"]["ci"].items() if k not in ("repeats", "repeat_budget_s", "variant")}
+    bare = {"sweeps": {"a": axes}}
+    cell = cells(bare)[0]
+    assert cell_timing(bare, cell) == (1, None)  # no top-level repeats or budget: one, unlimited
+    two = copy.deepcopy(bare)
+    two.update(repeats=5, repeat_budget_s=5)
+    two["sweeps"]["b"] = {**two["sweeps"]["a"], "repeats": 2, "repeat_budget_s": 1}
+    assert cell_timing(two, cell) == (5, 5.0)  # sweep a takes the top level's: the larger wins
+    two["sweeps"]["a"].update(repeats=3, repeat_budget_s=0.5)
+    assert cell_timing(two, cell) == (3, 1.0)
+    other = {**cell, "problem": "glider"}
+    assert cell_timing(two, other) == (5, 5)  # no sweep holds it (another problem): the top level's
+    two["sweeps"]["b"]["problems"] = ["cdpr", "glider"]
+    assert cell_timing(two, other) == (2, 1.0)  # only sweep b holds it
+    del two["sweeps"]["b"]["problems"]
+    unlimited = copy.deepcopy(two)
+    del unlimited["sweeps"]["b"]["repeat_budget_s"]
+    del unlimited["repeat_budget_s"]
+    assert cell_timing(unlimited, cell) == (3, None)  # one sweep without a budget: none
+
+
+def test_sensitivity_timing_applies_only_to_its_own_cells():
+    sens = [c for c in sensitivity_cells(FULL) if str(c.get("variant", "")).startswith("sens-")]
+    assert sens, "the full config has sensitivity cells"
+    assert cell_timing(FULL, sens[0]) == (FULL["sensitivity"]["repeats"], FULL["sensitivity"]["repeat_budget_s"])
+    no_keys = copy.deepcopy(FULL)
+    for k in ("repeats", "repeat_budget_s"):
+        no_keys["sensitivity"].pop(k, None)
+    assert cell_timing(no_keys, sens[0]) == (FULL["repeats"], FULL["repeat_budget_s"])
+
+
+# --- the config validation, key by key ------------------------------------------------------
+def _with(**top):
+    cfg = copy.deepcopy(CI)
+    cfg.update(top)
+    return cfg
+
+
+@pytest.mark.parametrize("top, words", [
+    ({"repeats": 0}, ["'repeats'", "positive integer", "0"]),
+    ({"repeats": True}, ["'repeats'", "positive integer"]),
+    ({"repeats": 2.0}, ["'repeats'", "positive integer"]),
+    ({"timeout_s": 0}, ["'timeout_s'", "positive number of seconds"]),
+    ({"timeout_s": float("nan")}, ["'timeout_s'"]),
+    ({"timeout_s": True}, ["'timeout_s'"]),
+    ({"timeout_s": "10"}, ["'timeout_s'"]),
+    ({"timeout_s": MAX_LIMIT_S * 2}, ["'timeout_s'", f"{MAX_LIMIT_S:g}"]),
+    ({"repeat_budget_s": -1}, ["'repeat_budget_s'", "positive number of seconds"]),
+    ({"batch_by": "cell"}, ["'batch_by'", "solver", "'cell'"]),
+    ({"batch_s": -1}, ["'batch_s'", "3600", "-1"]),
+    ({"batch_s": 3601}, ["'batch_s'", "3600"]),
+    ({"batch_s": True}, ["'batch_s'"]),
+    ({"results": "/tmp/elsewhere"}, ["'results'", "outside the working directory"]),
+    ({"results": "results/../../up"}, ["'results'", "outside"]),
+    ({"results": ""}, ["'results'", "non-empty"]),
+    ({"sweeps": {}}, ["'sweeps'", "non-empty mapping"]),
+    ({"sweeps": ["ci"]}, ["'sweeps'", "non-empty mapping"]),
+    ({"params": [1]}, ["'params'", "mapping of parameter overrides"]),
+    ({"params": {"nosuch": 1.0}}, ["nosuch"]),
+    ({"problem": "nosuchmod:factory"}, ["nosuchmod"]),
+    ({"node_caps": {"casadi_ipopt": 1}}, ["node_caps.casadi_ipopt"]),
+])
+def test_bad_top_level_values_are_named(top, words):
+    with pytest.raises(ConfigError) as err:
+        check_config(_with(**top))
+    for w in words:
+        assert w in str(err.value), (w, str(err.value))
+
+
+@pytest.mark.parametrize("mutate, words", [
+    (lambda s: s.update(variant="nope"), ["sweeps.ci.variant", "nope", "defined: real"]),
+    (lambda s: s.update(nodes=[]), ["sweeps.ci.nodes", "non-empty list"]),
+    (lambda s: s.update(nodes="10"), ["sweeps.ci.nodes", "non-empty list"]),
+    (lambda s: s.update(nodes=[10, True]), ["sweeps.ci.nodes", "N >= 2"]),
+    (lambda s: s.update(nodes=[2]), ["sweeps.ci.nodes", "N = 2", "minimum"]),
+    (lambda s: s.update(problems=[]), ["sweeps.ci.problems", "non-empty list"]),
+    (lambda s: s.update(problems=["nosuchmod:f"]), ["sweeps.ci.problems", "nosuchmod"]),
+])
+def test_bad_sweep_values_are_named(mutate, words):
+    cfg = copy.deepcopy(CI)
+    mutate(cfg["sweeps"]["ci"])
+    with pytest.raises(ConfigError) as err:
+        check_config(cfg)
+    for w in words:
+        assert w in str(err.value), (w, str(err.value))
+
+
+def test_a_sweep_that_is_not_a_mapping_is_named():
+    cfg = copy.deepcopy(CI)
+    cfg["sweeps"]["ci"] = ["trapezoid"]
+    with pytest.raises(ConfigError, match=r"'sweeps\.ci' must be a mapping"):
+        check_config(cfg)
+
+
+def test_boundary_values_are_accepted():
+    """The limits themselves are valid: one repeat, batch_s 0 and 3600, a limit of exactly
+    MAX_LIMIT_S or .inf, and the defaults of absent keys."""
+    for top in ({"repeats": 1}, {"batch_s": 0}, {"batch_s": 3600}, {"timeout_s": MAX_LIMIT_S},
+                {"timeout_s": math.inf}, {"repeat_budget_s": MAX_LIMIT_S}, {"results": "results/sub"},
+                {"results": "/tmp/elsewhere", "allow_results_outside": True}):
+        check_config(_with(**top))
+    bare = {k: v for k, v in CI.items() if k not in ("repeats", "timeout_s", "repeat_budget_s", "batch_by", "batch_s",
+                                                   "results", "node_caps", "params", "problem")}
+    check_config(bare)
+    assert [c["N"] for c in cells(bare)] == [c["N"] for c in cells(CI)]
