@@ -20,14 +20,19 @@ from methods.backends import get_solver
 from methods.run.metrics import (
     DENSE_PER_INTERVAL,
     METRIC_KEYS,
+    _worst,
     compute_metrics,
     defects,
     dense_cost,
     dense_grid,
     dense_integrals,
+    integral_residual,
+    local_resim_errors,
     min_tensions,
     quadrature,
+    relative_errors,
     resimulate,
+    state_scales,
     trajectory_from_functions,
 )
 from methods.ocp import OCP
@@ -247,3 +252,80 @@ def test_piece_control_reproduces_the_interpolant_or_falls_back():
         got = np.array([pc(v)[0] for v in t[:-1]])
         np.testing.assert_allclose(got, fn(t[:-1]), rtol=0, atol=1e-12 * max(1.0, np.abs(fn(t)).max()))
     assert pc.coef is None  # the kink
+
+
+# ---------------------------------------------------------------------------------------
+# closed forms for the pieces behind `verified` (each kills a mutation the run left alive)
+# ---------------------------------------------------------------------------------------
+
+
+def _wrong_on_0_2(n_intervals=4):
+    """x = t^2, v = t, u = 0 on [0, 2] under the block move's x' = v, v' = u (tf = 2): the
+    residual is (t, 1), its integral (t^2/2, t); the states' ranges over the plan (with
+    x0 = (0, 0) and the fixed x_f = (1, 0)) are 4 and 2."""
+    mesh = np.linspace(0.0, 2.0, n_intervals + 1)
+    traj = trajectory_from_functions("wrong", 0.0, 2.0, mesh, mesh, x=rows(lambda t: t**2, lambda t: t),
+                                     xdot=rows(lambda t: 2 * t, lambda t: 1 + 0 * t), u=rows(lambda t: 0 * t),
+                                     udot=rows(lambda t: 0 * t))
+    return traj, replace(block_move(), tf=2.0)
+
+
+def test_bolza_dense_cost_in_closed_form():
+    """L = t + x + u u' with x = t^2, u = t (u' = 1) on [0, 2]: int (t + t^2 + t) dt = 4 + 8/3;
+    M = tf x(tf) + 1 = 9. Every argument of L and M enters, and the Mayer term adds to the integral."""
+    ocp = OCP(name="bolza", state_names=("x",), control_names=("u",), dynamics=lambda t, x, u, ops: (u[0],),
+              x0=(0.0,), xf=(None,), tf=2.0, lagrange=lambda t, x, u, ud, ops: t + x[0] + u[0] * ud[0],
+              mayer=lambda tf, xf, ops: tf * xf[0] + 1.0)
+    mesh = np.linspace(0.0, 2.0, 3)
+    traj = trajectory_from_functions("poly", 0.0, 2.0, mesh, mesh, x=rows(lambda t: t**2), xdot=rows(lambda t: 2 * t),
+                                     u=rows(lambda t: t), udot=rows(lambda t: 1 + 0 * t))
+    assert dense_cost(traj, ocp) == pytest.approx(4.0 + 8.0 / 3.0 + 9.0, rel=1e-13)
+
+
+def test_relative_errors_are_per_state_over_each_states_range():
+    """Re-simulating u = 0 from rest stays at 0: errors (4, 2) over ranges (4, 2) = (1, 1); the
+    integral-form defect's maxima (2, 2) over the same ranges = (0.5, 1)."""
+    traj, ocp = _wrong_on_0_2()
+    assert np.allclose(state_scales(traj, ocp), [4.0, 2.0], rtol=1e-14)
+    t = dense_grid(traj)
+    rel = relative_errors(traj, ocp, t, resimulate(traj, ocp, t)["x_sim"])
+    assert rel["resim_rel_err"] == pytest.approx([1.0, 1.0], abs=1e-11)
+    assert rel["defect_rel_err"] == pytest.approx([0.5, 1.0], rel=1e-9)  # Simpson on a quadratic: exact
+    assert np.asarray(integral_residual(traj, ocp, t)).shape == (2, t.size)
+    m = compute_metrics(traj, ocp)
+    assert m["resim_rel_err"] == pytest.approx(1.0, abs=1e-11) and m["defect_rel_err"] == pytest.approx(1.0, rel=1e-9)
+
+
+def test_local_resimulation_adds_each_intervals_error_from_the_plans_own_start():
+    """Restarted at each mesh point a from (a^2, a) under u = 0: x_sim = a^2 + a (t - a), v_sim = a,
+    so the errors at an interval's end b are (b - a) b and b - a. Four intervals of 0.5 on
+    [0, 2]: x 0.5 (0.5 + 1 + 1.5 + 2) = 2.5, v 4 x 0.5 = 2; over the ranges (4, 2): (0.625, 1)."""
+    traj, ocp = _wrong_on_0_2()
+    local = local_resim_errors(traj, ocp, dense_grid(traj))
+    assert local == pytest.approx([0.625, 1.0], rel=1e-9)
+    m = compute_metrics(traj, ocp)  # resim_rel_err 1 > verify_tol: the local one is computed
+    assert m["resim_local_rel_err"] == pytest.approx(1.0, rel=1e-9)
+
+
+def test_the_local_resimulation_is_skipped_below_the_verify_tolerance():
+    m = compute_metrics(exact_block_move(), block_move())
+    assert m["resim_rel_err"] <= 1e-11 and math.isnan(m["resim_local_rel_err"])
+
+
+def test_worst_is_nan_when_any_state_is_unmeasured():
+    assert _worst(np.array([0.5, 2.0])) == 2.0
+    assert math.isnan(_worst(np.array([0.5, np.nan]))) and math.isnan(_worst(np.array([])))
+
+
+def test_with_arrays_gives_the_trajectory_the_figures_read():
+    traj, ocp = exact_block_move(), block_move()
+    m, arrays = compute_metrics(traj, ocp, with_arrays=True)
+    for key in ("t_points", "x_points", "u_points", "mesh"):
+        assert np.array_equal(arrays[key], np.asarray(getattr(traj, key), float)), key
+    t = arrays["t_dense"]
+    assert np.array_equal(t, dense_grid(traj))
+    for key, fn in (("x_dense", traj.x), ("xdot_dense", traj.xdot), ("u_dense", traj.u), ("udot_dense", traj.udot)):
+        assert np.array_equal(arrays[key], fn(t)), key
+    assert np.abs(arrays["x_sim_dense"] - arrays["x_dense"]).max() <= 1e-11
+    assert list(arrays["state_names"]) == list(ocp.state_names)
+    assert list(arrays["control_names"]) == list(ocp.control_names)
