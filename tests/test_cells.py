@@ -15,8 +15,9 @@ import yaml
 
 from methods.cli import build_parser, spec_from_args
 from methods.problems.cdpr.parameters import ConfigError
-from methods.sweep.cells import (MAX_LIMIT_S, cell_timing, cells, check_config, check_node_caps, node_cap,
-                                 sensitivity_cells, solve_argv)
+from methods.sweep.cells import (MAX_LIMIT_S, _setting_name as variant_name, cell_timing, cells, check_config,
+                                 check_node_caps, has_parameter, node_cap, sensitivity_cells, sensitivity_plan,
+                                 solve_argv, solve_arguments)
 
 ROOT = Path(__file__).resolve().parent.parent
 CI = yaml.safe_load((ROOT / "workflow" / "config" / "ci.yaml").read_text())
@@ -202,3 +203,102 @@ def test_boundary_values_are_accepted():
                                                    "results", "node_caps", "params", "problem")}
     check_config(bare)
     assert [c["N"] for c in cells(bare)] == [c["N"] for c in cells(CI)]
+
+
+# --- the sensitivity plan -------------------------------------------------------------------
+def test_sensitivity_plan_entries_follow_the_config_field_by_field():
+    """Every entry of the full config's plan against its setting, read from the config here:
+    the default first, each setting crossed with objectives x methods x solvers x N (and the
+    other signs' N for a setting that does not fix its own sign), its sign, tolerances,
+    envelope flag and `default` words, its cell (or the N/A note of a method it does not apply
+    to), and the cell's variant carrying exactly the setting's parameter overrides."""
+    study = FULL["sensitivity"]
+    plan = sensitivity_plan(FULL)
+    settings = [{"assumption": "default", "setting": "default"}] + study["settings"]
+    others = study.get("other_signs") or {}
+    expected = 0
+    for i, st in enumerate(settings):
+        runs = [(st.get("cable_sign", "paper"), n, "paper") for n in study["nodes"]]
+        if i > 0 and "cable_sign" not in st:
+            runs += [(o, n, o) for o, ns in others.items() for n in ns]
+        got = [e for e in plan if (e["assumption"], e["setting"]) == (st["assumption"], str(st["setting"]))]
+        assert len(got) == len(study["objectives"]) * len(study["methods"]) * len(study["solvers"]) * len(runs)
+        expected += len(got)
+        assert {(e["cable_sign"], e["N"], e["block"]) for e in got} == set(runs)
+        assert {(e["objective"], e["method"], e["solver"]) for e in got} == {
+            (o, m, s) for o in study["objectives"] for m in study["methods"] for s in study["solvers"]}
+        for e in got:
+            assert e["tolerances"] == st.get("tolerances", "tight")
+            assert e["envelope"] is bool(st.get("envelope", True)) and e["default"] == str(st.get("default", ""))
+            only = st.get("methods")
+            if only is not None and e["method"] not in only:
+                assert e["cell"] is None and e["note"] == f"N/A: applies only to {', '.join(only)}"
+                continue
+            if any(not has_parameter(r) for r in st.get("requires") or []):
+                assert e["cell"] is None and e["note"].startswith("skipped: this version's parameters have no")
+                continue
+            cell = e["cell"]
+            assert e["note"] == "" and cell["problem"] == FULL.get("problem", "cdpr")
+            assert (cell["objective"], cell["method"], cell["solver"], cell["N"], cell["cable_sign"],
+                    cell["tolerances"]) == (e["objective"], e["method"], e["solver"], e["N"], e["cable_sign"],
+                                            e["tolerances"])
+            if st.get("params") or st.get("options"):
+                name = cell["variant"]
+                assert name.startswith("sens-") and name == variant_name(st["assumption"], str(st["setting"]))
+                args = solve_arguments(FULL, name)
+                for leaf, val in (st.get("params") or {}).items():
+                    assert f"--set {leaf}=" in args, (name, leaf, args)
+                for key in st.get("options") or {}:
+                    assert f"--option {key}=" in args, (name, key, args)
+            else:
+                assert "variant" not in cell
+    assert len(plan) == expected
+    assert plan[0]["assumption"] == "default"
+    assert sum(e["cell"] is not None for e in plan) == len({tuple(sorted(e["cell"].items())) for e in plan
+                                                            if e["cell"] is not None})
+
+
+def _sens(**change):
+    cfg = copy.deepcopy(FULL)
+    cfg["sensitivity"].update(change)
+    return cfg
+
+
+@pytest.mark.parametrize("cfg, words", [
+    (lambda: {**FULL, "sensitivity": [1]}, ["'sensitivity' must be a mapping"]),
+    (lambda: _sens(colour=1), ["sensitivity.colour", "allowed"]),
+    (lambda: _sens(repeats=0), ["sensitivity.repeats", "positive integer"]),
+    (lambda: _sens(methods=[]), ["sensitivity.methods", "non-empty list"]),
+    (lambda: _sens(methods=["rk4"]), ["sensitivity.methods", "rk4", "allowed"]),
+    (lambda: _sens(nodes=[1]), ["sensitivity.nodes", "N >= 2", "1"]),
+    (lambda: _sens(nodes=[10, True]), ["sensitivity.nodes"]),
+    (lambda: _sens(settings=[]), ["sensitivity.settings", "non-empty list"]),
+    (lambda: _sens(settings=[3]), ["sensitivity.settings[0]", "mapping"]),
+    (lambda: _sens(settings=[{"assumption": "I", "setting": "2", "colour": 1}]), ["sensitivity.settings[0].colour"]),
+    (lambda: _sens(settings=[{"assumption": "default", "setting": "x"}]), ["sensitivity.settings[0].assumption"]),
+    (lambda: _sens(settings=[{"assumption": "I", "setting": ""}]), ["sensitivity.settings[0].setting", "non-empty"]),
+    (lambda: _sens(settings=[{"assumption": "I", "setting": "2", "params": {"I": 2.0}},
+                             {"assumption": "I", "setting": "2", "params": {"I": 3.0}}]),
+     ["sensitivity.settings[1].setting", "unique"]),
+    (lambda: _sens(settings=[{"assumption": "cable_sign", "setting": "x", "cable_sign": "up"}]),
+     ["sensitivity.settings[0].cable_sign", "physical", "'up'"]),
+    (lambda: _sens(settings=[{"assumption": "tolerances", "setting": "x", "tolerances": "loose"}]),
+     ["sensitivity.settings[0].tolerances", "'loose'"]),
+    (lambda: _sens(settings=[{"assumption": "quadrature", "setting": "x", "methods": "hermite_simpson"}]),
+     ["sensitivity.settings[0].methods", "list of methods"]),
+    (lambda: _sens(settings=[{"assumption": "I", "setting": "x", "requires": "I_z"}]),
+     ["sensitivity.settings[0].requires", "list"]),
+    (lambda: _sens(settings=[{"assumption": "I", "setting": "x", "params": {"nosuch": 1.0}}]), ["nosuch"]),
+    (lambda: _sens(other_signs={"paper": [10]}), ["sensitivity.other_signs", "'paper'", "physical"]),
+    (lambda: _sens(other_signs={"physical": []}), ["sensitivity.other_signs.physical", "N >= 2"]),
+    (lambda: _sens(other_signs=[10]), ["sensitivity.other_signs", "map a cable sign"]),
+])
+def test_bad_sensitivity_configs_are_named(cfg, words):
+    with pytest.raises(ConfigError) as err:
+        sensitivity_plan(cfg())
+    for w in words:
+        assert w in str(err.value), (w, str(err.value))
+
+
+def test_no_sensitivity_study_is_an_empty_plan():
+    assert sensitivity_plan({k: v for k, v in FULL.items() if k != "sensitivity"}) == []
