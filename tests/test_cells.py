@@ -15,7 +15,8 @@ import yaml
 
 from methods.cli import build_parser, spec_from_args
 from methods.problems.cdpr.parameters import ConfigError
-from methods.sweep.cells import (MAX_LIMIT_S, _setting_name as variant_name, cell_timing, cells, check_config,
+from methods.sweep.cells import (MAX_LIMIT_S, _setting_name as variant_name, batches as _pack, cell_cost, cell_path,
+                                 cell_timing, cells, check_config,
                                  check_node_caps, has_parameter, node_cap, sensitivity_cells, sensitivity_plan,
                                  solve_argv, solve_arguments)
 
@@ -302,3 +303,47 @@ def test_bad_sensitivity_configs_are_named(cfg, words):
 
 def test_no_sensitivity_study_is_an_empty_plan():
     assert sensitivity_plan({k: v for k, v in FULL.items() if k != "sensitivity"}) == []
+
+
+# --- record paths and the packing of cells into jobs ------------------------------------------
+def test_cell_path_of_a_default_and_a_variant_cell():
+    cell = dict(problem="cdpr", objective="tension", method="lgr", solver="casadi_ipopt", cable_sign="paper",
+                tolerances="tight", N=10)
+    assert cell_path(cell) == "results/runs/cdpr/tension/lgr/casadi_ipopt/paper-tight/N10.json"
+    assert cell_path(cell, "out", ".npz") == "out/runs/cdpr/tension/lgr/casadi_ipopt/paper-tight/N10.npz"
+    assert cell_path({**cell, "variant": "real"}, "r") == "r/variants/real/runs/cdpr/tension/lgr/casadi_ipopt/paper-tight/N10.json"
+
+
+@pytest.mark.parametrize("by", ["method", "solver"])
+def test_packing_puts_every_cell_in_one_job_of_one_back_end_within_its_estimate(by):
+    """Every cell exactly once; one back end (and with `method` one method and N, the default
+    apart from the variants) per job, cells above their cap apart; a job's estimated cost
+    within the target unless it is one costlier cell; readers keep their cells apart."""
+    cfg = {**copy.deepcopy(FULL), "batch_by": by}
+    cs = cells(cfg)
+    packed = _pack(cfg, cs, 20.0)
+    assert sorted(cell_path(c) for b in packed for c in b) == sorted(cell_path(c) for c in cs)
+    for b in packed:
+        assert len({c["solver"] for c in b}) == 1
+        over = {c["N"] > node_cap(cfg, c["method"], c["solver"], c["problem"]) for c in b}
+        assert len(over) == 1
+        if by == "method" and not over.pop():
+            assert len({(c["method"], c["N"], bool(c.get("variant"))) for c in b}) == 1
+        costs = [cell_cost(cfg, c) for c in b]
+        assert len(b) == 1 or sum(costs) <= 20.0 + 1e-12
+    assert len(packed) < len(cs) / 2
+    split = _pack(cfg, cs, 20.0, readers=lambda c: ("fig",) if c["N"] == 10 else ())
+    assert all(len({c["N"] == 10 for c in b}) == 1 for b in split)
+    assert all(len(b) == 1 for b in _pack(cfg, cs[:20], 0.0))
+
+
+def test_cell_cost_estimates_grow_with_n_and_are_tiny_above_the_cap():
+    base = dict(problem="cdpr", objective="tension", method="hermite_simpson", solver="casadi_ipopt",
+                cable_sign="paper", tolerances="tight", N=10)
+    assert cell_cost(FULL, base) == pytest.approx(0.3)
+    assert cell_cost(FULL, {**base, "N": 80}) == pytest.approx(0.3 * 8 ** 1.3)
+    assert cell_cost(FULL, {**base, "solver": "pyomo_ipopt"}) == pytest.approx(0.55)
+    assert cell_cost(FULL, {**base, "method": "lgr_adaptive"}) == pytest.approx(4 * 0.3)
+    assert cell_cost(FULL, {**base, "method": "lgr", "N": 80}) == pytest.approx(0.3 * 8 ** 1.3 * 2)
+    assert cell_cost(FULL, {**base, "method": "lgr", "N": 40}) == pytest.approx(0.3 * 4 ** 1.3)
+    assert cell_cost(FULL, {**base, "solver": "scipy_slsqp", "N": 20}) == 0.02  # above SLSQP's cap
