@@ -158,7 +158,8 @@ def _with(**top):
     ({"sweeps": ["ci"]}, ["'sweeps'", "non-empty mapping"]),
     ({"params": [1]}, ["'params'", "mapping of parameter overrides"]),
     ({"params": {"nosuch": 1.0}}, ["nosuch"]),
-    ({"problem": "nosuchmod:factory"}, ["nosuchmod"]),
+    ({"problem": "nosuchmod:factory"}, ["'problem'", "nosuchmod"]),
+    ({"node_caps": {"nosuchmod:f": {"lgr": 10}}}, ["node_caps.nosuchmod:f", "nosuchmod"]),
     ({"node_caps": {"casadi_ipopt": 1}}, ["node_caps.casadi_ipopt"]),
 ])
 def test_bad_top_level_values_are_named(top, words):
@@ -176,6 +177,8 @@ def test_bad_top_level_values_are_named(top, words):
     (lambda s: s.update(nodes=[2]), ["sweeps.ci.nodes", "N = 2", "minimum"]),
     (lambda s: s.update(problems=[]), ["sweeps.ci.problems", "non-empty list"]),
     (lambda s: s.update(problems=["nosuchmod:f"]), ["sweeps.ci.problems", "nosuchmod"]),
+    (lambda s: s.update(repeat_budget_s=0), ["sweeps.ci.repeat_budget_s", "positive number"]),
+    (lambda s: s.update(repeats=True), ["sweeps.ci.repeats", "positive integer"]),
 ])
 def test_bad_sweep_values_are_named(mutate, words):
     cfg = copy.deepcopy(CI)
@@ -184,6 +187,23 @@ def test_bad_sweep_values_are_named(mutate, words):
         check_config(cfg)
     for w in words:
         assert w in str(err.value), (w, str(err.value))
+
+
+def test_a_variants_options_are_checked_for_each_method_of_its_sweeps():
+    cfg = copy.deepcopy(CI)
+    cfg["variants"]["quad"] = {"options": {"quadrature": "nope"}}
+    cfg["sweeps"]["ci"].update(variant="quad", methods=["hermite_simpson"])
+    with pytest.raises(ConfigError) as err:
+        check_config(cfg)
+    assert "sweeps.ci" in str(err.value) and "hermite_simpson" in str(err.value) and "rejects the options" in str(err.value)
+    cfg["variants"]["quad"]["options"]["quadrature"] = "nodes"
+    check_config(cfg)
+
+
+def test_setting_names_and_parameters_by_name():
+    assert variant_name("I", "2") == "sens-I-2" and variant_name("Fz_bounds", "900-1100") == "sens-Fz_bounds-900-1100"
+    assert variant_name("stroke", "0.5-1.5 physical sign") == "sens-stroke-0.5-1.5_physical_sign"
+    assert has_parameter("I") and has_parameter("T_max") and not has_parameter("nosuch")
 
 
 def test_a_sweep_that_is_not_a_mapping_is_named():
@@ -269,6 +289,16 @@ def _sens(**change):
     (lambda: {**FULL, "sensitivity": [1]}, ["'sensitivity' must be a mapping"]),
     (lambda: _sens(colour=1), ["sensitivity.colour", "allowed"]),
     (lambda: _sens(repeats=0), ["sensitivity.repeats", "positive integer"]),
+    (lambda: _sens(repeats=True), ["sensitivity.repeats", "positive integer"]),
+    (lambda: _sens(repeat_budget_s=0), ["sensitivity.repeat_budget_s", "positive number"]),
+    (lambda: _sens(repeat_budget_s=-1.0), ["sensitivity.repeat_budget_s", "positive number"]),
+    (lambda: _sens(repeat_budget_s=float("nan")), ["sensitivity.repeat_budget_s"]),
+    (lambda: _sens(repeat_budget_s=2 * MAX_LIMIT_S), ["sensitivity.repeat_budget_s"]),
+    (lambda: _sens(nodes=[10, 2.5]), ["sensitivity.nodes", "N >= 2"]),
+    (lambda: _sens(other_signs={"physical": [10, 1]}), ["sensitivity.other_signs.physical", "N >= 2"]),
+    (lambda: _sens(other_signs={"physical": [True]}), ["sensitivity.other_signs.physical"]),
+    (lambda: _sens(settings=[{"assumption": "quadrature", "setting": "x", "options": {"quadrature": "nope"}}]),
+     ["sensitivity.settings[0]", "rejects the options"]),
     (lambda: _sens(methods=[]), ["sensitivity.methods", "non-empty list"]),
     (lambda: _sens(methods=["rk4"]), ["sensitivity.methods", "rk4", "allowed"]),
     (lambda: _sens(nodes=[1]), ["sensitivity.nodes", "N >= 2", "1"]),
