@@ -329,3 +329,38 @@ def test_with_arrays_gives_the_trajectory_the_figures_read():
     assert np.abs(arrays["x_sim_dense"] - arrays["x_dense"]).max() <= 1e-11
     assert list(arrays["state_names"]) == list(ocp.state_names)
     assert list(arrays["control_names"]) == list(ocp.control_names)
+
+
+def _exponential():
+    """x' = x from x(0) = 1 on [0, 2], the plan x = e^t exactly (three mesh intervals)."""
+    ocp = OCP(name="exp", state_names=("x",), control_names=("u",), dynamics=lambda t, x, u, ops: (x[0],),
+              x0=(1.0,), xf=(None,), tf=2.0, lagrange=lambda t, x, u, ud, ops: u[0] ** 2)
+    mesh = np.linspace(0.0, 2.0, 4)
+    traj = trajectory_from_functions("exp", 0.0, 2.0, mesh, mesh, x=rows(np.exp), xdot=rows(np.exp),
+                                     u=rows(lambda t: 0 * t), udot=rows(lambda t: 0 * t))
+    return traj, ocp
+
+
+def test_resimulation_is_accurate_beyond_polynomials():
+    """DOP853 at rtol 1e-10, atol 1e-12 on e^t: the error stays near rtol x e^2 (7e-10), where
+    SciPy's default tolerances (rtol 1e-3) would leave about 1e-4."""
+    traj, ocp = _exponential()
+    sim = resimulate(traj, ocp)
+    assert sim["resim_message"] == "" and sim["resim_err"] <= 5e-9
+    assert np.all(np.isfinite(sim["x_sim"]))
+
+
+def test_resimulation_counts_its_work_and_stops_exactly_at_the_bound(monkeypatch):
+    from methods.run import metrics
+
+    traj, ocp = _exponential()
+    evals = resimulate(traj, ocp)["resim_evals"]
+    assert evals > 0
+    monkeypatch.setattr(metrics, "RESIM_MAX_EVALS", evals)  # exactly enough: it completes
+    done = resimulate(traj, ocp)
+    assert done["resim_message"] == "" and done["resim_evals"] == evals
+    monkeypatch.setattr(metrics, "RESIM_MAX_EVALS", evals - 1)  # one short: cut, and says where
+    cut = resimulate(traj, ocp)
+    assert cut["resim_evals"] == evals - 1 and math.isnan(cut["resim_err"])
+    assert cut["resim_message"].startswith(f"cut short: the re-simulation reached its bound of {evals - 1} evaluations")
+    assert cut["resim_message"].endswith("(of [0, 2])")
