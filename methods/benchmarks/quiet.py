@@ -76,7 +76,7 @@ def cells(opts: Mapping) -> list[dict]:
 def measure(task: Mapping) -> dict:
     """One cell in this (fresh) process (the child task ``quiet_cell``): a fixed mesh as
     ``methods.benchmarks.scaling.measure_cell`` times it, an adaptive method's whole
-    refinement loop ``repeats`` times after a warm-up loop."""
+    refinement loop up to ``repeats`` times after a warm-up of its first mesh."""
     from methods.transcriptions import METHODS
 
     if not getattr(METHODS[task["method"]], "adaptive", False):

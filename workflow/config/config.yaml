@@ -52,8 +52,8 @@ variants:
 # A sweep may set its own `repeats` and `repeat_budget_s` (a cell in several sweeps is timed as the
 # most demanding asks): the N = 10 cells, whose timings Tables 3-5 print, get the full 5 repeats in
 # 5 s; the N sweep's timings are read only by the timing and profile figures and the equal-accuracy
-# table (medians, 1 s of repeats); the sensitivity study reads no timing (one timed solve after
-# the warm-up). docs/performance.md, "Reproduction cost". The `real` variant's N sweep, which no
+# table (medians, 1 s of repeats); the sensitivity study reads no timing (one solve, its budget
+# below any solve's time). docs/performance.md, "Repeats at large N". The `real` variant's N sweep, which no
 # artifact reads (~7 CPU-minutes), is not part of the full run: add it with
 #   snakemake --cores 2 --configfile workflow/config/config.yaml workflow/config/real_n.yaml --replace-workflow-config
 sweeps:
