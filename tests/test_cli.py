@@ -262,9 +262,9 @@ def test_run_cell_accepts_the_sweep_cell_keys():
     assert np.isfinite(arrays["x_sim_dense"]).all()
 
 
-def test_repeat_budget_limits_the_timed_solves(monkeypatch):
-    """With a budget smaller than one solve, the warm-up is the one measurement (one solve in
-    all, ``diagnostics.warmup`` false); without one, a warm-up and all R."""
+@pytest.fixture
+def solve_calls(monkeypatch):
+    """The list that gains one entry per ``CasadiPrepared.solve`` call (the solve itself runs)."""
     calls = []
     real = casadi_ipopt.CasadiPrepared.solve
 
@@ -273,6 +273,13 @@ def test_repeat_budget_limits_the_timed_solves(monkeypatch):
         return real(self)
 
     monkeypatch.setattr(casadi_ipopt.CasadiPrepared, "solve", counted)
+    return calls
+
+
+def test_repeat_budget_limits_the_timed_solves(solve_calls):
+    """With a budget smaller than one solve, the warm-up is the one measurement (one solve in
+    all, ``diagnostics.warmup`` false); without one, a warm-up and all R."""
+    calls = solve_calls
     r, _ = run_cell({**SMALL, "repeats": 4, "repeat_budget": 1e-9}, isolate=False)
     assert r["repeats"] == 1 and len(calls) == 1 and r["diagnostics"]["warmup"] is False
     assert r["diagnostics"]["repeats_requested"] == 4 and len(r["diagnostics"]["t_solve_all_s"]) == 1
@@ -282,17 +289,10 @@ def test_repeat_budget_limits_the_timed_solves(monkeypatch):
     assert r["repeats"] == 4 and len(calls) == 5 and r["diagnostics"]["warmup"] is True
 
 
-def test_adaptive_final_mesh_solve_is_the_warm_up(monkeypatch):
+def test_adaptive_final_mesh_solve_is_the_warm_up(solve_calls):
     """An adaptive cell's timed repeats follow the refinement loop's solve of its final mesh
     with no extra warm-up: solves = mesh iterations + repeats."""
-    calls = []
-    real = casadi_ipopt.CasadiPrepared.solve
-
-    def counted(self):
-        calls.append(1)
-        return real(self)
-
-    monkeypatch.setattr(casadi_ipopt.CasadiPrepared, "solve", counted)
+    calls = solve_calls
     r, _ = run_cell({**SMALL, "method": "hermite_simpson_adaptive", "repeats": 2}, isolate=False)
     assert r["status"] == "Solve_Succeeded" and r["repeats"] == 2
     assert len(calls) == r["mesh_iterations"] + 2 and r["diagnostics"]["warmup"] is True
